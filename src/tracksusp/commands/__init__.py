@@ -1,0 +1,1 @@
+"""Subcommands of the ``tracksusp`` CLI, one module each (see :mod:`tracksusp.cli`)."""

@@ -1,0 +1,435 @@
+"""Design files: TOML in, a validated :class:`~tracksusp.vehicle.Vehicle` out.
+
+The format is documented in ``docs/design-files.md`` with the bundled M113 file as the example.
+Every error raises :class:`~tracksusp.errors.DesignError` naming the key path
+(``vehicle.stations[3].stiffness``; station numbers are 1-based like the paper's), the value and
+what was expected; unreadable TOML is reported with its line and column.
+
+Sections other than ``[design]``, ``[vehicle]`` and ``[assumptions]`` are parsed by the module
+that owns them (``[roads.NAME]`` by :mod:`tracksusp.road`, ``[active]`` and ``[controllers]`` by
+:mod:`tracksusp.active`) and stored, validated, in ``Vehicle.extras``.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.resources
+import math
+import re
+import tomllib
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from tracksusp.errors import DesignError
+from tracksusp.vehicle import CrewPoint, Damper, Station, Vehicle
+
+__all__ = ["load_design", "loads_design", "m113", "bundled_designs", "design_path"]
+
+_TOP_KEYS = {"design", "vehicle", "assumptions", "roads", "active", "controllers", "study"}
+_VEHICLE_KEYS = {
+    "sprung_mass",
+    "pitch_inertia",
+    "roll_inertia",
+    "track_width",
+    "station_defaults",
+    "stations",
+    "dampers",
+    "spring",
+    "crew",
+}
+_STATION_KEYS = {
+    "x",
+    "stiffness",
+    "unsprung_mass",
+    "contact_stiffness",
+    "jounce_travel",
+    "rebound_travel",
+}
+_DAMPER_KEYS = {"stations", "compression", "rebound", "velocity", "force"}
+
+#: Section name -> (module, function) parsing it: ``f(table, keypath, base_dir) -> object``.
+_SECTION_PARSERS: dict[str, tuple[str, str]] = {
+    "roads": ("tracksusp.road", "parse_roads_section"),
+    "active": ("tracksusp.active.spec", "parse_active_section"),
+    "controllers": ("tracksusp.active.spec", "parse_controllers_section"),
+    "study": ("tracksusp.study", "parse_study_section"),
+}
+
+
+# ---------------------------------------------------------------------------------------------
+# small typed getters, each naming the key path on failure
+# ---------------------------------------------------------------------------------------------
+def _number(
+    table: dict,
+    key: str,
+    path: str,
+    *,
+    minimum: float | None = None,
+    strict: bool = True,
+    default: Any = ...,
+    unit: str = "",
+) -> float:
+    if key not in table:
+        if default is ...:
+            raise DesignError(f"{path}.{key}", None, f"a number{_u(unit)} (missing key)")
+        return default
+    value = table[key]
+    expected = "a finite number"
+    if minimum is not None:
+        expected += f" {'>' if strict else '>='} {minimum:g}"
+    expected += _u(unit)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise DesignError(f"{path}.{key}", value, expected)
+    value = float(value)
+    if not math.isfinite(value):
+        raise DesignError(f"{path}.{key}", value, expected)
+    if minimum is not None and (value <= minimum if strict else value < minimum):
+        raise DesignError(f"{path}.{key}", value, expected)
+    return value
+
+
+def _number_list(table: dict, key: str, path: str, *, unit: str = "") -> tuple[float, ...]:
+    value = table[key]
+    if not isinstance(value, list) or len(value) < 2:
+        raise DesignError(f"{path}.{key}", value, f"a list of at least two numbers{_u(unit)}")
+    out = []
+    for i, v in enumerate(value):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise DesignError(f"{path}.{key}[{i}]", v, f"a finite number{_u(unit)}")
+        out.append(float(v))
+    return tuple(out)
+
+
+def _table(parent: dict, key: str, path: str, *, required: bool = True) -> dict | None:
+    if key not in parent:
+        if required:
+            raise DesignError(f"{path}.{key}" if path else key, None, "a table (missing)")
+        return None
+    value = parent[key]
+    if not isinstance(value, dict):
+        raise DesignError(f"{path}.{key}" if path else key, value, "a table")
+    return value
+
+
+def _no_unknown(table: dict, allowed: set[str], path: str) -> None:
+    for key in table:
+        if key not in allowed:
+            where = f"{path}.{key}" if path else key
+            raise DesignError(
+                where, table[key], "no such key; allowed: " + ", ".join(sorted(allowed))
+            )
+
+
+def _u(unit: str) -> str:
+    return f" ({unit})" if unit else ""
+
+
+def _monotone_increasing(values: tuple[float, ...], path: str, strict: bool = True) -> None:
+    for i in range(1, len(values)):
+        if values[i] < values[i - 1] or (strict and values[i] == values[i - 1]):
+            raise DesignError(
+                f"{path}[{i + 1}]", values[i], f"{'strictly ' if strict else ''}increasing values"
+            )
+
+
+# ---------------------------------------------------------------------------------------------
+# the vehicle section
+# ---------------------------------------------------------------------------------------------
+def _parse_vehicle(doc: dict, name: str) -> Vehicle:
+    veh = _table(doc, "vehicle", "")
+    _no_unknown(veh, _VEHICLE_KEYS, "vehicle")
+    mass = _number(veh, "sprung_mass", "vehicle", minimum=0.0, unit="kg")
+    jy = _number(veh, "pitch_inertia", "vehicle", minimum=0.0, unit="kg·m²")
+    jx = _number(veh, "roll_inertia", "vehicle", minimum=0.0, unit="kg·m²")
+    width = _number(veh, "track_width", "vehicle", minimum=0.0, unit="m")
+
+    defaults = _table(veh, "station_defaults", "vehicle", required=False) or {}
+    _no_unknown(defaults, _STATION_KEYS - {"x"}, "vehicle.station_defaults")
+
+    raw_stations = veh.get("stations")
+    if not isinstance(raw_stations, list) or not all(isinstance(s, dict) for s in raw_stations):
+        raise DesignError(
+            "vehicle.stations",
+            raw_stations,
+            "an array of tables ([[vehicle.stations]]), front to rear",
+        )
+    if len(raw_stations) < 2:
+        raise DesignError("vehicle.stations", len(raw_stations), "at least two stations")
+
+    spring = _table(veh, "spring", "vehicle", required=False)
+    spring_defl = spring_force = None
+    if spring is not None:
+        _no_unknown(spring, {"deflection", "force"}, "vehicle.spring")
+        for key in ("deflection", "force"):
+            if key not in spring:
+                raise DesignError(f"vehicle.spring.{key}", None, "a list of numbers (missing key)")
+        spring_defl = _number_list(spring, "deflection", "vehicle.spring", unit="m")
+        spring_force = _number_list(spring, "force", "vehicle.spring", unit="N")
+        if len(spring_defl) != len(spring_force):
+            raise DesignError(
+                "vehicle.spring.force",
+                len(spring_force),
+                f"{len(spring_defl)} values, one per deflection",
+            )
+        _monotone_increasing(spring_defl, "vehicle.spring.deflection")
+        _monotone_increasing(spring_force, "vehicle.spring.force")
+
+    stations = []
+    seen_x: dict[float, int] = {}
+    for i, raw in enumerate(raw_stations, start=1):
+        path = f"vehicle.stations[{i}]"
+        _no_unknown(raw, _STATION_KEYS, path)
+        merged = {**defaults, **raw}
+        x = _number(merged, "x", path, unit="m")
+        if x in seen_x:
+            raise DesignError(f"{path}.x", x, f"a position distinct from station {seen_x[x]}")
+        seen_x[x] = i
+
+        def src(key, path=path, raw=raw):
+            return path if key in raw else "vehicle.station_defaults"
+
+        stiffness = _number(merged, "stiffness", src("stiffness"), minimum=0.0, unit="N/m")
+        stations.append(
+            Station(
+                x=x,
+                stiffness=stiffness,
+                damper=None,
+                unsprung_mass=_number(
+                    merged,
+                    "unsprung_mass",
+                    src("unsprung_mass"),
+                    minimum=0.0,
+                    strict=False,
+                    default=0.0,
+                    unit="kg",
+                ),
+                contact_stiffness=_number(
+                    merged,
+                    "contact_stiffness",
+                    src("contact_stiffness"),
+                    minimum=0.0,
+                    strict=False,
+                    default=0.0,
+                    unit="N/m",
+                ),
+                jounce_travel=_number(
+                    merged,
+                    "jounce_travel",
+                    src("jounce_travel"),
+                    minimum=0.0,
+                    default=math.inf,
+                    unit="m",
+                ),
+                rebound_travel=_number(
+                    merged,
+                    "rebound_travel",
+                    src("rebound_travel"),
+                    minimum=0.0,
+                    default=math.inf,
+                    unit="m",
+                ),
+                spring_deflection=spring_defl,
+                spring_force=spring_force,
+            )
+        )
+    order = [s.x for s in stations]
+    if order != sorted(order, reverse=True):
+        raise DesignError(
+            "vehicle.stations", order, "stations listed front to rear (x decreasing from station 1)"
+        )
+
+    dampers = _table(veh, "dampers", "vehicle", required=False)
+    if dampers is not None:
+        stations = _apply_dampers(dampers, stations)
+
+    crew = []
+    raw_crew = veh.get("crew", [])
+    if not isinstance(raw_crew, list) or not all(isinstance(c, dict) for c in raw_crew):
+        raise DesignError("vehicle.crew", raw_crew, "an array of tables ([[vehicle.crew]])")
+    names = set()
+    for i, raw in enumerate(raw_crew, start=1):
+        path = f"vehicle.crew[{i}]"
+        _no_unknown(raw, {"name", "x", "y", "z"}, path)
+        cname = raw.get("name")
+        if not isinstance(cname, str) or not cname.isidentifier():
+            raise DesignError(f"{path}.name", cname, "an identifier such as 'driver'")
+        if cname in names:
+            raise DesignError(f"{path}.name", cname, "a name not used by another crew point")
+        names.add(cname)
+        crew.append(
+            CrewPoint(
+                cname,
+                _number(raw, "x", path, unit="m"),
+                _number(raw, "y", path, default=0.0, unit="m"),
+                _number(raw, "z", path, default=0.0, unit="m"),
+            )
+        )
+    return Vehicle(
+        name=name,
+        sprung_mass=mass,
+        pitch_inertia=jy,
+        roll_inertia=jx,
+        track_width=width,
+        stations=tuple(stations),
+        crew=tuple(crew),
+    )
+
+
+def _apply_dampers(dampers: dict, stations: list[Station]) -> list[Station]:
+    path = "vehicle.dampers"
+    _no_unknown(dampers, _DAMPER_KEYS, path)
+    where = dampers.get("stations")
+    if not isinstance(where, list) or not where:
+        raise DesignError(
+            f"{path}.stations", where, "a non-empty list of station numbers (1-based)"
+        )
+    for j, idx in enumerate(where):
+        if isinstance(idx, bool) or not isinstance(idx, int) or not 1 <= idx <= len(stations):
+            raise DesignError(
+                f"{path}.stations[{j}]",
+                idx,
+                f"an existing station number from 1 to {len(stations)}",
+            )
+    if len(set(where)) != len(where):
+        raise DesignError(f"{path}.stations", where, "each station listed once")
+    compression = _number(dampers, "compression", path, minimum=0.0, strict=False, unit="N·s/m")
+    rebound = _number(dampers, "rebound", path, minimum=0.0, strict=False, unit="N·s/m")
+    vel = force = None
+    if ("velocity" in dampers) != ("force" in dampers):
+        missing = "force" if "velocity" in dampers else "velocity"
+        raise DesignError(
+            f"{path}.{missing}", None, "a list of numbers (velocity and force go together)"
+        )
+    if "velocity" in dampers:
+        vel = _number_list(dampers, "velocity", path, unit="m/s")
+        force = _number_list(dampers, "force", path, unit="N")
+        if len(vel) != len(force):
+            raise DesignError(f"{path}.force", len(force), f"{len(vel)} values, one per velocity")
+        _monotone_increasing(vel, f"{path}.velocity")
+        _monotone_increasing(force, f"{path}.force", strict=False)
+    damper = Damper(compression, rebound, vel, force)
+    return [
+        Station(**{**s.__dict__, "damper": damper}) if i in where else s
+        for i, s in enumerate(stations, start=1)
+    ]
+
+
+# ---------------------------------------------------------------------------------------------
+# public entry points
+# ---------------------------------------------------------------------------------------------
+def loads_design(text: str, source: str = "<string>", base_dir: Path | None = None) -> Vehicle:
+    """Parse a design from TOML text.
+
+    Parameters
+    ----------
+    text : str
+        The TOML document.
+    source : str
+        Name used in error messages (usually the file path).
+    base_dir : pathlib.Path, optional
+        Folder that relative paths in the design (measured road profiles) are relative to.
+
+    Returns
+    -------
+    Vehicle
+        The validated vehicle; other sections in ``vehicle.extras``.
+    """
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        found = re.search(r"line (\d+)", str(exc))
+        lineno = int(found.group(1)) if found else None
+        lines = text.splitlines()
+        bad = lines[lineno - 1].strip() if lineno and 0 < lineno <= len(lines) else ""
+        raise DesignError(
+            f"line {lineno}" if lineno else "toml", bad, f"valid TOML ({exc})", source=source
+        ) from None
+    try:
+        return _from_document(doc, base_dir or Path.cwd())
+    except DesignError as exc:
+        if exc.source is None:
+            raise DesignError(exc.field, exc.value, exc.expected, source=source) from None
+        raise
+
+
+def _from_document(doc: dict, base_dir: Path) -> Vehicle:
+    _no_unknown(doc, _TOP_KEYS, "")
+    meta = _table(doc, "design", "", required=False) or {}
+    _no_unknown(meta, {"name", "description"}, "design")
+    name = meta.get("name", "unnamed")
+    if not isinstance(name, str) or not name:
+        raise DesignError("design.name", name, "a non-empty string")
+    description = meta.get("description", "")
+    if not isinstance(description, str):
+        raise DesignError("design.description", description, "a string")
+    vehicle = _parse_vehicle(doc, name)
+
+    extras: dict[str, Any] = {"description": description}
+    assumptions = doc.get("assumptions", {})
+    if not isinstance(assumptions, dict) or not all(
+        isinstance(v, str) for v in assumptions.values()
+    ):
+        raise DesignError(
+            "assumptions", assumptions, "a table of strings (value = why it is assumed)"
+        )
+    extras["assumptions"] = dict(assumptions)
+    for section, (module, func) in _SECTION_PARSERS.items():
+        if section in doc:
+            parser = _section_parser(section, module, func)
+            extras[section] = parser(doc[section], section, base_dir, vehicle)
+    return Vehicle(**{**vehicle.__dict__, "extras": extras})
+
+
+def _section_parser(section: str, module: str, func: str) -> Callable:
+    try:
+        return getattr(importlib.import_module(module), func)
+    except (ImportError, AttributeError):
+        raise DesignError(section, "...", "a section this version of tracksusp supports") from None
+
+
+def load_design(path: str | Path) -> Vehicle:
+    """Read and validate a design file.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        A TOML design file, or the name of a bundled design (``"m113"``, ``"m113_soft"``...).
+
+    Returns
+    -------
+    Vehicle
+
+    Raises
+    ------
+    DesignError
+        If the file is missing or unreadable, or any field is wrong.
+    """
+    p = Path(path)
+    if not p.exists() and p.suffix == "" and str(path) in bundled_designs():
+        p = design_path(str(path))
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise DesignError("design file", str(path), f"a readable file ({exc.strerror})") from None
+    except UnicodeDecodeError:
+        raise DesignError("design file", str(path), "a UTF-8 text file") from None
+    return loads_design(text, source=str(path), base_dir=p.parent)
+
+
+def bundled_designs() -> tuple[str, ...]:
+    """Names of the design files shipped with the package (``m113``, variants...)."""
+    folder = importlib.resources.files("tracksusp") / "designs"
+    return tuple(sorted(f.name[:-5] for f in folder.iterdir() if f.name.endswith(".toml")))
+
+
+def design_path(name: str) -> Path:
+    """Filesystem path of the bundled design ``name`` (without ``.toml``)."""
+    if name not in bundled_designs():
+        raise DesignError("design", name, "one of " + ", ".join(bundled_designs()))
+    return Path(str(importlib.resources.files("tracksusp") / "designs" / f"{name}.toml"))
+
+
+def m113() -> Vehicle:
+    """The bundled M113 of the seed paper (``designs/m113.toml``)."""
+    return load_design(design_path("m113"))
