@@ -1,0 +1,45 @@
+"""``tracksusp report``: the complete design report of a design (default: the bundled M113)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from tracksusp.commands._common import add_command, add_design_argument, load_vehicle, print_json
+
+EXAMPLES = """  tracksusp report                          bundled M113 -> reports/m113/
+  tracksusp report designs/m113_soft.toml -o /tmp/soft
+  tracksusp report --quick                  coarser grids, shorter runs
+"""
+
+
+def register(sub) -> None:
+    p = add_command(
+        sub,
+        "report",
+        "build the design report (HTML, Markdown, figures, metrics.json)",
+        EXAMPLES,
+        run,
+    )
+    add_design_argument(p)
+    p.add_argument(
+        "-o",
+        "--output",
+        default=None,
+        metavar="DIR",
+        help="report folder (default: reports/<design name>/)",
+    )
+    p.add_argument("--quick", action="store_true", help="coarser grids and shorter simulations")
+    p.add_argument("--json", action="store_true", help="print metrics.json to stdout as well")
+
+
+def run(args) -> int:
+    from tracksusp.report import build_report
+
+    vehicle = load_vehicle(args)
+    out = Path(args.output) if args.output else Path("reports") / vehicle.name
+    metrics = build_report(vehicle, out, quick=args.quick)
+    if args.json:
+        print_json(metrics)
+    else:
+        print(f"report written to {out / 'index.html'}")
+    return 0
