@@ -16,7 +16,8 @@ ISO 2631-1 time-domain measures
     :func:`weighted_signal`, :func:`weighted_rms`, :func:`running_rms`, :func:`mtvv`,
     :func:`vdv`.
 Absorbed power (US Army WES / NRMM)
-    :func:`absorbed_power_filter`, :func:`absorbed_power`, :func:`absorbed_power_from_psd`,
+    :func:`absorbed_power_filter`, :func:`discrete_absorbed_power_filter`,
+    :func:`absorbed_power`, :func:`absorbed_power_from_psd`,
     :data:`ABSORBED_POWER_LIMIT_W`.
 Frequency-domain route
     :func:`spectral_rms`, :func:`weighted_rms_from_psd`, :func:`time_psd_from_spatial`.
@@ -28,9 +29,19 @@ discretised with the **bilinear (Tustin) transform pre-warped at the section's o
 characteristic frequency** (python-control ``sample_system(..., "tustin",
 prewarp_frequency=...)``), so every corner (f1, f2, f4, the f5–f6 step) sits exactly where the
 standard puts it; the filter is applied with :func:`scipy.signal.sosfilt`. The residual error is
-the frequency warping between the corners: for Wk, the largest relative magnitude error over the
-one-third-octave bands up to 20 Hz is 1.1 % at 250 Hz sampling, 0.26 % at 500 Hz and 0.06 % at
-1 kHz (at the 80 Hz band: −26 %, −5.7 %, −1.4 %). Pre-warping needs every characteristic
+the frequency warping between the corners. Largest relative magnitude error over the
+one-third-octave bands (measured, tests/test_metrics.py keeps these honest):
+
+=========================  ========  ========  ========
+sampling rate               250 Hz    500 Hz    1 kHz
+Wk, bands up to 20 Hz       1.1 %     0.26 %    0.064 %
+Wk, 80 Hz band              −26 %     −5.7 %    −1.4 %
+Wd, Wc, We up to 20 Hz      2.0 %     0.49 %    0.12 %
+=========================  ========  ========  ========
+
+Wf: 2.4 % (20 Hz sampling), 0.39 % (50 Hz), 0.10 % (100 Hz) over the bands up to 1 Hz. The
+absorbed-power filter (power, bands up to 10 Hz): 2.0 % (200 Hz), 0.33 % (500 Hz), 0.08 %
+(1 kHz). Sample at 500 Hz or more for ride work. Pre-warping needs every characteristic
 frequency below the Nyquist frequency, so a sampling rate of at most twice the upper band limit
 f2 (100 Hz for Wk, Wd, Wc, We, Wj) is refused with :class:`~tracksusp.errors.DesignError`.
 :func:`discrete_weighting` returns the discrete filter actually used, to check its response.
@@ -81,6 +92,7 @@ __all__ = [
     "FT_PER_M",
     "ABSORBED_POWER_LIMIT_W",
     "absorbed_power_filter",
+    "discrete_absorbed_power_filter",
     "absorbed_power",
     "absorbed_power_from_psd",
     # frequency-domain route
@@ -304,7 +316,7 @@ def _sections_to_sos(tfs: list[control.TransferFunction]) -> np.ndarray:
         num, den = control.tfdata(tf_d)
         b = np.atleast_1d(np.asarray(num[0][0], dtype=float))
         a = np.atleast_1d(np.asarray(den[0][0], dtype=float))
-        # pad on the left to three coefficients in powers of z (same order) -> z^-1 form
+        # equal-degree polynomials in z -> coefficients of z^-1, padded to a biquad row
         order = max(len(a), len(b)) - 1
         b = np.concatenate([np.zeros(order + 1 - len(b)), b])
         a = np.concatenate([np.zeros(order + 1 - len(a)), a])
@@ -314,11 +326,14 @@ def _sections_to_sos(tfs: list[control.TransferFunction]) -> np.ndarray:
     return np.array(rows)
 
 
-def discrete_weighting(name: str, dt: float) -> control.TransferFunction:
+def discrete_weighting(name: str, dt: float) -> control.StateSpace:
     """The discrete-time weighting filter :func:`weighted_signal` applies at step ``dt``.
 
     Each factor of :func:`iso2631_weighting` is discretised with the Tustin transform pre-warped
-    at its own characteristic frequency (f1, f2, f4 and √(f5·f6)), and the factors multiplied.
+    at its own characteristic frequency (f1, f2, f4 and √(f5·f6)), and the factors are connected
+    in series. It is returned as a state-space cascade, not one transfer function: multiplied out,
+    the 8th-order polynomials have their roots crowded near z = 1 (corners at 0.1 % of the sampling
+    rate) and evaluating them loses digits, whereas the cascade keeps full precision.
 
     Parameters
     ----------
@@ -329,16 +344,18 @@ def discrete_weighting(name: str, dt: float) -> control.TransferFunction:
 
     Returns
     -------
-    control.TransferFunction
-        Discrete (``dt`` set), input ``"a"``, output ``"a_w"``.
+    control.StateSpace
+        Discrete (``dt`` set), input ``"a"``, output ``"a_w"``; ``sys(z)`` gives its response.
     """
     dt = check_positive("dt", dt, "s")
-    tfs = _discrete_sections(_weighting_section_coeffs(name), dt, name)
-    total = tfs[0]
-    for tf_d in tfs[1:]:
-        total = total * tf_d
-    num, den = control.tfdata(total)
-    return control.tf(num[0][0], den[0][0], dt, name=f"{name}_discrete", inputs="a", outputs="a_w")
+    parts = [
+        control.tf2ss(tf_d)
+        for tf_d in _discrete_sections(_weighting_section_coeffs(name), dt, name)
+    ]
+    total = control.series(*parts)
+    return control.ss(
+        total.A, total.B, total.C, total.D, dt, name=f"{name}_discrete", inputs="a", outputs="a_w"
+    )
 
 
 # =============================================================================================
@@ -407,7 +424,8 @@ def peak(a) -> float:
 
 
 def crest_factor(a_w) -> float:
-    """Crest factor ``max|a_w| / rms(a_w)`` (dimensionless; ISO 2631-1 §6.2.1).
+    """Crest factor ``max|a_w| / rms(a_w)`` (dimensionless; ISO 2631-1 uses it to decide whether
+    the r.m.s. method suffices, up to a crest factor of 9).
 
     Parameters
     ----------
@@ -471,7 +489,7 @@ def weighted_signal(t, a, name: str) -> np.ndarray:
 
 
 def weighted_rms(t, a, name: str, *, settle: float = 0.0) -> float:
-    """Frequency-weighted r.m.s. acceleration ``a_w`` (ISO 2631-1 eq. (1)).
+    """Frequency-weighted r.m.s. acceleration ``a_w`` (the ISO 2631-1 basic evaluation method).
 
     ``a_w = [ (1/T) ∫ a_w(t)² dt ]^½`` over the record from ``t[0] + settle`` to its end,
     evaluated as the mean of the weighted samples.
@@ -486,7 +504,7 @@ def weighted_rms(t, a, name: str, *, settle: float = 0.0) -> float:
         Weighting.
     settle : float, default 0
         Initial time (s) excluded from the average, to skip the filter's start transient. The
-        default keeps the whole record, as the standard's eq. (1) does; no single default fits
+        default keeps the whole record, as the standard's definition does; no single default fits
         all weightings (Wk settles in about 5 s, Wf needs about 60 s).
 
     Returns
@@ -502,7 +520,7 @@ def weighted_rms(t, a, name: str, *, settle: float = 0.0) -> float:
 
 
 def running_rms(t, a_w, tau: float = 1.0) -> np.ndarray:
-    """ISO 2631-1 running r.m.s. with linear integration (eq. (2)).
+    """ISO 2631-1 running r.m.s. with linear integration.
 
     ``a_w(t0) = [ (1/τ) ∫_{t0−τ}^{t0} a_w(t)² dt ]^½``, the integral taken as ``Δt`` times the sum
     of the ``N = round(τ/Δt)`` most recent squared samples, divided by ``N·Δt``. Before ``t[0]``
@@ -549,7 +567,7 @@ def mtvv(t, a_w, tau: float = 1.0) -> float:
 
 
 def vdv(t, a_w) -> float:
-    """Fourth-power vibration dose value ``VDV = [∫ a_w(t)⁴ dt]^¼`` (m/s^1.75; ISO 2631-1 eq. (5)).
+    """Fourth-power vibration dose value ``VDV = [∫ a_w(t)⁴ dt]^¼`` (m/s^1.75; ISO 2631-1).
 
     The integral is ``Δt·Σ a_w⁴`` over the samples given (slice off a start transient first).
 
@@ -600,6 +618,41 @@ def absorbed_power_filter() -> control.TransferFunction:
     return control.tf(num, den, name="absorbed_power", inputs="a_ft", outputs="y")
 
 
+def discrete_absorbed_power_filter(dt: float) -> control.StateSpace:
+    """The discrete absorbed-power filter :func:`absorbed_power` applies at step ``dt``.
+
+    :func:`absorbed_power_filter` as two sections, ``14.5·s/(s + 63)`` and
+    ``(s + 44)/(s² + 24·s + 750)``, each Tustin-discretised pre-warped at its own frequency
+    (63 rad/s, √750 rad/s) and connected in series.
+
+    Parameters
+    ----------
+    dt : float
+        Sample interval (s); ``1/dt`` must exceed 20.1 Hz.
+
+    Returns
+    -------
+    control.StateSpace
+        Discrete, input ``"a_ft"`` (ft/s²), output ``"y"`` (``mean(y²)`` in W).
+    """
+    dt = check_positive("dt", dt, "s")
+    parts = [
+        control.tf2ss(tf_d)
+        for tf_d in _discrete_sections(_AP_SECTIONS, dt, "the absorbed-power filter")
+    ]
+    total = control.series(*parts)
+    return control.ss(
+        total.A,
+        total.B,
+        total.C,
+        total.D,
+        dt,
+        name="absorbed_power_discrete",
+        inputs="a_ft",
+        outputs="y",
+    )
+
+
 def absorbed_power(t, acceleration, *, settle: float = 0.5) -> float:
     """Absorbed power (W) of a vertical seat acceleration (US Army WES / NRMM).
 
@@ -611,7 +664,8 @@ def absorbed_power(t, acceleration, *, settle: float = 0.5) -> float:
     ----------
     t : array_like, shape (n,)
         Uniformly spaced sample times (s); the rate must exceed 20.1 Hz (63 rad/s below
-        Nyquist); at 200 Hz or more the discretisation error is below 0.3 % up to 20 Hz.
+        Nyquist). Discretisation error in P for content up to 10 Hz: 2.0 % at 200 Hz
+        sampling, 0.33 % at 500 Hz, 0.08 % at 1 kHz (module notes).
     acceleration : array_like, shape (n,)
         Vertical seat acceleration (m/s²). A constant offset (gravity) is harmless: the filter
         blocks DC and starts in steady state for the first sample.
