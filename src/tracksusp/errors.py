@@ -74,7 +74,13 @@ class NumericalError(RuntimeError):
 def _short_repr(value: Any, limit: int = 60) -> str:
     text = repr(value)
     if isinstance(value, np.ndarray) and value.size > 6:
-        text = f"array(shape={value.shape}, min={np.nanmin(value):.4g}, max={np.nanmax(value):.4g})"
+        try:
+            finite = value[np.isfinite(value)]
+            rng = f", min={finite.min():.4g}, max={finite.max():.4g}" if finite.size else ""
+            bad = value.size - finite.size
+            text = f"array(shape={value.shape}{rng}" + (f", {bad} not finite)" if bad else ")")
+        except TypeError:
+            text = f"array(shape={value.shape}, dtype={value.dtype})"
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
