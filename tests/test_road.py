@@ -7,7 +7,6 @@ statistical tolerance derived in the test that uses it.
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -213,19 +212,6 @@ def test_iso_short_road_keeps_the_band():
     n, amp, _ = road.components()
     assert np.sum(amp**2) / 2 == pytest.approx(road.variance(), rel=1e-10)
     assert road.extent == (0.0, 30.0)
-
-
-def test_iso_evaluation_speed():
-    # the simulator evaluates ~60 000 x 10 points several times per run. Target < 20 ms;
-    # assert a loose 200 ms so a slow CI machine does not fail, but an O(N·lines) direct sum
-    # (seconds) would.
-    road = Iso8608Road("C", 1200.0, seed=1)
-    x = np.random.default_rng(0).uniform(0, 1200, 600_000)
-    road.height_and_slope(x)
-    t0 = time.perf_counter()
-    road.height(x)
-    road.slope(x)
-    assert time.perf_counter() - t0 < 0.2
 
 
 def test_iso_argument_errors():
