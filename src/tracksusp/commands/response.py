@@ -1,0 +1,169 @@
+"""``tracksusp response``: the exact steady-state response on sine roads (speed × wavelength)."""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+
+import numpy as np
+
+from tracksusp.commands._common import (
+    add_command,
+    add_design_argument,
+    load_vehicle,
+    parse_range,
+    print_json,
+)
+from tracksusp.errors import check_positive
+from tracksusp.fileio import atomic_path, atomic_write_text
+from tracksusp.frequency import as_model, output_unit, road_response, speed_sweep, transmissibility
+
+EXAMPLES = """  tracksusp response --speed-kmh 20 --wavelength 2:40
+  tracksusp response --speed-kmh 10,30,50 --wavelength 2:40:200 --plot pitch.png
+  tracksusp response --speed-kmh 5:70 --wavelength 6 --output acc_driver --height 0.1 --json
+  tracksusp response designs/m113_soft.toml --output defl[3] --csv defl3.csv
+  tracksusp response --model roll+unsprung+anti --output roll --speed-kmh 30 --wavelength 3:20
+"""
+
+
+def register(sub) -> None:
+    p = add_command(
+        sub,
+        "response",
+        "steady-state response to sine roads: magnitude and phase per unit road amplitude",
+        EXAMPLES,
+        run,
+    )
+    add_design_argument(p)
+    p.add_argument(
+        "--speed-kmh",
+        default="20",
+        metavar="RANGE",
+        help="speeds in km/h: 'v', 'a,b,c', 'start:stop[:count]' (default 20)",
+    )
+    p.add_argument(
+        "--wavelength",
+        default="2:40",
+        metavar="RANGE",
+        help="road wavelengths in m, same forms (default 2:40)",
+    )
+    p.add_argument(
+        "--output",
+        default="pitch",
+        help="pitch, bounce, pitch_acc, bounce_acc, acc_driver, defl[3], travel[3], ... "
+        "(default pitch)",
+    )
+    p.add_argument(
+        "--model",
+        default="rigid",
+        help="hull model and road case, '+'-joined: rigid|unsprung, roll, "
+        "same|anti|left|right (default rigid)",
+    )
+    p.add_argument(
+        "--height",
+        type=float,
+        default=None,
+        metavar="H",
+        help="full road height h in m: also print the amplitude for this road",
+    )
+    out = p.add_mutually_exclusive_group()
+    out.add_argument("--json", action="store_true", help="machine-readable output")
+    out.add_argument("--csv", metavar="FILE", default=None, help="write the table as CSV")
+    out.add_argument("--plot", metavar="FILE", default=None, help="write a figure (PNG, PDF, SVG)")
+
+
+def response_table(vehicle, speeds_kmh, wavelengths, output, model, height=None) -> dict:
+    """The numbers ``tracksusp response`` prints: one row per (speed, wavelength)."""
+    V = np.asarray(speeds_kmh, float) / 3.6
+    lam = np.asarray(wavelengths, float)
+    H = road_response(vehicle, V[:, None], lam[None, :], output, model)
+    unit = output_unit(output)
+    rows = []
+    for i, v in enumerate(V):
+        for j, lj in enumerate(lam):
+            h = complex(H[i, j])
+            row = {
+                "speed_kmh": float(speeds_kmh[i]),
+                "wavelength_m": float(lj),
+                "frequency_hz": float(v / lj),
+                "magnitude": abs(h),
+                "phase_deg": math.degrees(math.atan2(h.imag, h.real)),
+                "real": h.real,
+                "imag": h.imag,
+            }
+            if height is not None:
+                row["amplitude"] = abs(h) * height / 2
+                if unit == "rad":
+                    row["amplitude_deg"] = math.degrees(abs(h) * height / 2)
+            rows.append(row)
+    return {
+        "design": vehicle.name,
+        "output": output,
+        "unit": f"{unit}/m",
+        "amplitude_unit": unit,
+        "model": model.label,
+        "height_m": height,
+        "phase_reference": "road height under the CG; y(t) = A|H| sin(wt + phase)",
+        "rows": rows,
+    }
+
+
+def _csv_text(table) -> str:
+    buf = io.StringIO()
+    rows = table["rows"]
+    writer = csv.DictWriter(buf, fieldnames=list(rows[0]))
+    writer.writeheader()
+    writer.writerows(rows)
+    return buf.getvalue()
+
+
+def run(args) -> int:
+    vehicle = load_vehicle(args)
+    speeds = parse_range(args.speed_kmh, "--speed-kmh")
+    lam = parse_range(args.wavelength, "--wavelength")
+    model = as_model(args.model)
+    height = None if args.height is None else check_positive("--height", args.height, "m")
+    table = response_table(vehicle, speeds, lam, args.output, model, height)
+    if args.json:
+        print_json(table)
+        return 0
+    if args.csv:
+        atomic_write_text(args.csv, _csv_text(table))
+        print(f"wrote {args.csv} ({len(table['rows'])} rows)")
+        return 0
+    if args.plot:
+        from tracksusp.plots.frequency import plot_transmissibility
+
+        if len(lam) > 1:
+            curves = [
+                transmissibility(vehicle, s / 3.6, wavelength=lam, output=args.output, model=model)
+                for s in speeds
+            ]
+        else:
+            curves = [speed_sweep(vehicle, lam[0], speeds / 3.6, args.output, model)]
+        fig = plot_transmissibility(curves)
+        with atomic_path(args.plot) as tmp:
+            fig.savefig(tmp, dpi=120)
+        print(f"wrote {args.plot}")
+        return 0
+    print(
+        f"design: {vehicle.name}   output: {args.output} ({table['unit']} of road amplitude)   "
+        f"model: {model.label}"
+    )
+    print("phase relative to the road under the CG: y(t) = A·|H|·sin(ωt + phase)")
+    head = f"{'speed km/h':>10} {'λ (m)':>8} {'f (Hz)':>8} {'|H|':>12} {'phase°':>8}"
+    extra = height is not None
+    if extra:
+        unit = table["amplitude_unit"]
+        head += f" {'amp (' + ('deg' if unit == 'rad' else unit) + ')':>12}"
+    print(head)
+    for r in table["rows"]:
+        line = (
+            f"{r['speed_kmh']:10.4g} {r['wavelength_m']:8.4g} {r['frequency_hz']:8.4g} "
+            f"{r['magnitude']:12.5g} {r['phase_deg']:8.2f}"
+        )
+        if extra:
+            line += f" {r.get('amplitude_deg', r['amplitude']):12.5g}"
+        print(line)
+    return 0
