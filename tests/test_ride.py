@@ -127,11 +127,15 @@ def test_suspension_use_counts_and_fractions(vehicle):
     assert m["bumpstop_time"] == pytest.approx(1.0)
     assert m["liftoff_fraction"] == pytest.approx(0.2)
     assert m["load_factor"] == pytest.approx(2.0)
-    # a simulator's own contact flag wins over the load test
-    flag = np.ones(n)
-    flag[:10] = 0.0
-    m2 = ride_metrics(_Traj(t, **sig, **{"contact[3]": flag}), vehicle)
+    # a simulator's own flags win over the load and travel tests
+    flag = np.zeros(n)
+    flag[:10] = 1.0
+    stop = np.zeros(n)
+    stop[20:30] = -1.0  # rebound stop
+    m2 = ride_metrics(_Traj(t, **sig, **{"lift_off[3]": flag, "bump_stop[1]": stop}), vehicle)
     assert m2["liftoff_fraction"] == pytest.approx(0.01)
+    assert m2["bumpstop_count"] == 1
+    assert m2["bumpstop_time"] == pytest.approx(0.1)
 
 
 def test_actuator_power_of_an_in_phase_force(vehicle):
@@ -172,6 +176,14 @@ def test_phasors_equal_the_state_space_frequency_response(vehicle):
         for name in names:
             ref = y[labels.index(rows.get(name, name))]
             assert H[name][k] == pytest.approx(ref, rel=1e-9, abs=1e-14)
+    # and tracksusp.frequency.road_response (modal evaluation) gives the same phasors
+    R = _phasors(vehicle, V, n, names, method="road_response")
+    for name in names:
+        np.testing.assert_allclose(R[name], H[name], rtol=1e-9, atol=1e-14)
+    spec_b = spectral_ride_metrics(vehicle, "C", V, n_points=200)
+    spec_r = spectral_ride_metrics(vehicle, "C", V, n_points=200, method="road_response")
+    for key, value in spec_b.items():
+        assert spec_r[key] == pytest.approx(value, rel=1e-9), key
 
 
 def test_sine_steady_state_equals_the_paper_for_a_symmetric_layout():
@@ -260,7 +272,9 @@ def test_more_travel_means_less_stroke_use(vehicle):
     v2 = dataclasses.replace(
         vehicle,
         stations=tuple(
-            dataclasses.replace(s, jounce_travel=2 * s.jounce_travel, rebound_travel=2 * s.rebound_travel)
+            dataclasses.replace(
+                s, jounce_travel=2 * s.jounce_travel, rebound_travel=2 * s.rebound_travel
+            )
             for s in vehicle.stations
         ),
     )

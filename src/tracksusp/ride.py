@@ -25,9 +25,11 @@ Signal names read from a trajectory (the first one present is used): pitch ``pit
 pitch rate ``pitch_rate``/``phi_dot``, pitch acceleration ``pitch_acc``/``phi_acc``, bounce
 ``bounce``/``z``, bounce acceleration ``bounce_acc``/``z_acc``, crew point ``acc_NAME``,
 suspension deflection ``defl[i]`` (extension positive, from static), station force ``force[i]``
-(dynamic part, per side, on the hull), contact flag ``contact[i]`` (wheel on the ground),
-bump-stop flag ``bumpstop[i]``, actuator force ``u[i]``. Missing signals give missing metrics,
-not errors.
+(dynamic part, per side, on the hull), absolute station/ground load ``contact_total[i]`` or
+``force_total[i]``, lift-off flag ``lift_off[i]`` (1 = wheel off the ground), bump-stop flag
+``bump_stop[i]`` (±1 at a stop), actuator force ``u[i]`` and deflection rate ``defl_dot[i]``;
+the roll model's ``L[i]``/``R[i]`` corners likewise. Missing signals give missing metrics, not
+errors.
 """
 
 from __future__ import annotations
@@ -38,7 +40,7 @@ import numpy as np
 from scipy.integrate import trapezoid
 
 from tracksusp import metrics as _m
-from tracksusp.errors import DesignError, check_nonnegative, check_positive
+from tracksusp.errors import DesignError, check_choice, check_nonnegative, check_positive
 from tracksusp.lti import hull_matrices
 from tracksusp.vehicle import GRAVITY, Vehicle
 
@@ -51,6 +53,7 @@ __all__ = [
     "road_psd",
     "sine_steady_state",
     "SPECTRAL_OUTPUTS",
+    "PHASOR_METHODS",
 ]
 
 #: Units of the metrics both routes produce (per-station and per-crew names share a unit).
@@ -169,8 +172,10 @@ def ride_metrics(
 
     Notes
     -----
-    Lift-off without a contact flag is detected as a total station load (static + dynamic)
-    below zero; bump-stop contact without a flag as the deflection beyond the travel.
+    Lift-off without a ``lift_off[i]`` flag is detected as a total station load (static +
+    dynamic) below zero; bump-stop contact without a ``bump_stop[i]`` flag as the deflection
+    beyond the travel. The load factor uses the absolute ground load when the trajectory has it
+    (``contact_total``, unsprung wheels) or the hull load (``force_total``).
     """
     settle = check_nonnegative("settle", settle, "s")
     t = np.asarray(traj.t, dtype=float).reshape(-1)
@@ -215,36 +220,44 @@ def ride_metrics(
         except DesignError:
             pass
 
-    # -- suspension use -------------------------------------------------------------------
+    # -- suspension use (per corner: "[i]" both sides lumped, or "L[i]"/"R[i]" with roll) --
     loads = static_station_loads(vehicle)
-    uses, bump_any, lift_flags = [], None, []
+    uses, lift_flags, lf, lf_rms = [], [], [], []
+    bump_any = None
     n_bump = 0
-    lf, lf_rms = [], []
     for i, st in enumerate(vehicle.stations, start=1):
-        d = sig(f"defl[{i}]")
-        if d is not None:
-            comp = max(0.0, float(-d.min()))
-            ext = max(0.0, float(d.max()))
-            out[f"defl_peak[{i}]"] = max(comp, ext)
-            use = max(comp / st.jounce_travel, ext / st.rebound_travel)
-            out[f"stroke_use[{i}]"] = use
-            uses.append(use)
-            flag = sig(f"bumpstop[{i}]")
-            if flag is None:
-                flag = (d < -st.jounce_travel) | (d > st.rebound_travel)
-            else:
-                flag = flag > 0.5
-            n_bump += _events(flag)
-            bump_any = flag if bump_any is None else (bump_any | flag)
-        f = sig(f"force[{i}]")
-        contact = sig(f"contact[{i}]")
-        if contact is not None:
-            lift_flags.append(contact < 0.5)
-        elif f is not None:
-            lift_flags.append(loads[i - 1] + f < 0.0)
-        if f is not None and loads[i - 1] > 0.0:
-            lf.append(float(np.max(loads[i - 1] + f)) / loads[i - 1])
-            lf_rms.append(float(np.sqrt(np.mean((f - f.mean()) ** 2))) / loads[i - 1])
+        station_use = None
+        for side in ("", "L", "R"):
+            sfx = f"{side}[{i}]"
+            d = sig(f"defl{sfx}")
+            if d is not None:
+                comp = max(0.0, float(-d.min()))
+                ext = max(0.0, float(d.max()))
+                use = max(comp / st.jounce_travel, ext / st.rebound_travel)
+                station_use = use if station_use is None else max(station_use, use)
+                out[f"defl_peak{sfx}"] = max(comp, ext)
+                flag = sig(f"bump_stop{sfx}", f"bumpstop{sfx}")
+                if flag is None:
+                    flag = (d < -st.jounce_travel) | (d > st.rebound_travel)
+                else:
+                    flag = np.abs(flag) > 0.5
+                n_bump += _events(flag)
+                bump_any = flag if bump_any is None else (bump_any | flag)
+            f = sig(f"force{sfx}")
+            lifted = sig(f"lift_off{sfx}")
+            if lifted is not None:
+                lift_flags.append(lifted > 0.5)
+            elif f is not None:
+                lift_flags.append(loads[i - 1] + f < 0.0)
+            total = sig(f"contact_total{sfx}", f"force_total{sfx}")
+            if total is None and f is not None:
+                total = loads[i - 1] + f
+            if total is not None and loads[i - 1] > 0.0:
+                lf.append(float(np.max(total)) / loads[i - 1])
+                lf_rms.append(float(np.std(total)) / loads[i - 1])
+        if station_use is not None:
+            out[f"stroke_use[{i}]"] = station_use
+            uses.append(station_use)
     if uses:
         out["stroke_use"] = max(uses)
     if bump_any is not None:
@@ -260,13 +273,14 @@ def ride_metrics(
     # -- actuators ------------------------------------------------------------------------
     forces, powers = [], []
     for i in range(1, vehicle.n_stations + 1):
-        u = sig(f"u[{i}]")
-        if u is None:
-            continue
-        forces.append(u)
-        ddot = sig(f"defl_dot[{i}]")
-        if ddot is not None:
-            powers.append(2.0 * u * ddot)
+        for side, mult in (("", 2.0), ("L", 1.0), ("R", 1.0)):
+            u = sig(f"u{side}[{i}]")
+            if u is None:
+                continue
+            forces.append(u)
+            ddot = sig(f"defl_dot{side}[{i}]")
+            if ddot is not None:
+                powers.append(mult * u * ddot)
     if forces:
         fa = np.stack(forces)
         out["actuator_force_rms"] = float(np.sqrt(np.mean(fa * fa)))
@@ -324,13 +338,33 @@ def road_psd(road) -> tuple[object, tuple[float, float]]:
     return psd, band
 
 
-def _phasors(vehicle: Vehicle, speed: float, n: np.ndarray, names) -> dict[str, np.ndarray]:
-    """Steady-state phasors per unit road amplitude at spatial frequencies ``n``.
+#: How the frequency route gets its phasors: ``"batched"`` -- one batched second-order solve
+#: for every output at once (fast: sweeps); ``"road_response"`` --
+#: :func:`tracksusp.frequency.road_response` once per output (any of its models).
+PHASOR_METHODS = ("batched", "road_response")
 
-    Uses :func:`tracksusp.frequency.road_response` (the coupled bounce-pitch, rigid-wheel
-    model); see :func:`_phasors_second_order` for the formulation.
+
+def _phasors(
+    vehicle: Vehicle, speed: float, n: np.ndarray, names, method: str = "batched", model=None
+) -> dict[str, np.ndarray]:
+    """Steady-state phasors per unit road amplitude at spatial frequencies ``n`` (cycles/m).
+
+    ``"batched"`` solves the coupled bounce-pitch, rigid-wheel equations for all outputs at once
+    (:func:`_phasors_second_order`); ``"road_response"`` calls
+    :func:`tracksusp.frequency.road_response` for each output (and takes its ``model``). The two
+    agree to rounding (tests/test_ride.py).
     """
-    return _phasors_second_order(vehicle, speed, n, names)
+    check_choice("method", method, PHASOR_METHODS)
+    if method == "batched":
+        if model is not None:
+            raise DesignError("model", model, "None with method='batched' (use 'road_response')")
+        return _phasors_second_order(vehicle, speed, n, names)
+    from tracksusp.frequency import road_response
+
+    lam = 1.0 / n
+    return {
+        name: np.asarray(road_response(vehicle, speed, lam, name, model=model)) for name in names
+    }
 
 
 def _phasors_second_order(vehicle: Vehicle, speed: float, n: np.ndarray, names) -> dict:
@@ -380,7 +414,14 @@ def _n_grid(band, n_points: int) -> np.ndarray:
 
 
 def output_psd(
-    vehicle: Vehicle, road, speed: float, output: str = "pitch", *, n_points: int = 800
+    vehicle: Vehicle,
+    road,
+    speed: float,
+    output: str = "pitch",
+    *,
+    n_points: int = 800,
+    model=None,
+    method: str = "road_response",
 ) -> tuple[np.ndarray, np.ndarray]:
     """Temporal one-sided PSD of an output on a random road: ``S_y(f) = |H|²·G_d(n)/V``.
 
@@ -392,10 +433,14 @@ def output_psd(
     speed : float
         V (m/s), > 0.
     output : str
-        ``"pitch"``, ``"pitch_rate"``, ``"pitch_acc"``, ``"bounce"``, ``"bounce_acc"``,
-        ``"acc_NAME"`` (crew point) or ``"defl[i]"``.
+        An output of :func:`tracksusp.frequency.road_response` (``"pitch"``, ``"pitch_acc"``,
+        ``"bounce_acc"``, ``"acc_driver"``, ``"defl[3]"``...).
     n_points : int
         Log-spaced spatial frequencies over the road's band.
+    model : optional
+        The ``road_response`` model (default: coupled bounce-pitch, rigid wheels).
+    method : {"road_response", "batched"}
+        See :data:`PHASOR_METHODS`.
 
     Returns
     -------
@@ -407,7 +452,7 @@ def output_psd(
     speed = check_positive("speed", speed, "m/s")
     psd, band = road_psd(road)
     n = _n_grid(band, n_points)
-    h = _phasors(vehicle, speed, n, [output])[output]
+    h = _phasors(vehicle, speed, n, [output], method, model)[output]
     return speed * n, np.abs(h) ** 2 * psd(n) / speed
 
 
@@ -418,6 +463,7 @@ def spectral_ride_metrics(
     *,
     n_points: int = 800,
     sigma: float = 3.0,
+    method: str = "batched",
 ) -> dict[str, float]:
     """Stationary ride metrics on a random road by the frequency-domain route.
 
@@ -433,6 +479,8 @@ def spectral_ride_metrics(
         Log-spaced spatial frequencies over the band for the integrals (trapezoidal rule).
     sigma : float, default 3
         Multiple of the deflection r.m.s. taken as its "peak" for ``stroke_use``.
+    method : {"batched", "road_response"}
+        How the phasors are computed (:data:`PHASOR_METHODS`; same numbers, batched is faster).
 
     Returns
     -------
@@ -459,7 +507,7 @@ def spectral_ride_metrics(
     names = list(SPECTRAL_OUTPUTS)
     names += [f"acc_{c.name}" for c in vehicle.crew]
     names += [f"defl[{i}]" for i in range(1, vehicle.n_stations + 1)]
-    H = _phasors(vehicle, speed, n, names)
+    H = _phasors(vehicle, speed, n, names, method)
     out: dict[str, float] = {}
 
     def var(h):

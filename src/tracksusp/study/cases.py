@@ -158,7 +158,7 @@ def _time(ctx: SweepContext, vehicle, road: SweepRoad, speed: float, seed: int, 
     x0, length = drive_length(vehicle, speed, ctx.duration)
     profile = build_profile(road, length=length, seed=seed)
     kwargs = dict(ctx.sim_options)
-    kwargs.setdefault("x0", x0)
+    kwargs.setdefault("start", x0)
     traj = simulate(
         vehicle, profile, speed, ctx.duration, model=ctx.model, controller=controller, **kwargs
     )
@@ -173,9 +173,4 @@ def _time(ctx: SweepContext, vehicle, road: SweepRoad, speed: float, seed: int, 
         for c in vehicle.crew:
             sig[f"acc_{c.name}"] = ride._signal(traj, f"acc_{c.name}")
         out.update(steady_amplitudes(t, sig, road.wavelength / speed, ctx.settle))
-    stats = getattr(traj, "stats", None)
-    if isinstance(stats, dict):
-        for k, v in stats.items():
-            if isinstance(v, (int, float, np.integer, np.floating)):
-                out[f"sim_{k}"] = float(v)
     return out
