@@ -7,7 +7,7 @@ Quick start::
     sys = tracksusp.lti.hull_model(v)          # python-control StateSpace, named signals
 """
 
-from tracksusp import analytic, lti
+from tracksusp import analytic, lti, simulate  # simulate: a callable module
 from tracksusp.design import load_design, m113
 from tracksusp.errors import DesignError, NumericalError
 from tracksusp.vehicle import CrewPoint, Damper, Station, Vehicle
@@ -25,5 +25,6 @@ __all__ = [
     "m113",
     "analytic",
     "lti",
+    "simulate",
     "__version__",
 ]

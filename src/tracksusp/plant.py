@@ -1,0 +1,662 @@
+"""The nonlinear simulation model (the seed paper's ADAMS model, in Python/CasADi).
+
+Built from the SAME station geometry as the LTI models (:func:`tracksusp.geometry.hull_geometry`:
+corners, multiplicities, signal suffixes), with what the paper's analytic model leaves out:
+
+- spring force from the station's characteristic table (compression from the unloaded
+  position → force; PCHIP, :mod:`tracksusp.characteristics`), default linear ``C_i·s``; the
+  static preload and the static equilibrium (z0, φ0[, ψ0][, wheel positions]) are **computed**
+  by a Newton solve of the force and moment balance under gravity, not assumed;
+- dampers with different compression (μ1) and rebound (μ2) coefficients, or a force–velocity
+  table;
+- jounce and rebound stops beyond ``jounce_travel``/``rebound_travel`` from static (stiff
+  progressive elements);
+- wheel lift-off: with rigid (massless) wheels a station's total force on the hull is limited
+  to ``≥ 0`` (spring + damper + stop + actuator, static preload included: a road wheel cannot
+  pull the hull down); with unsprung wheels the track–ground contact is one-sided,
+  ``k_t·max(0, w − y)``;
+- large angles: the hull point above corner c at body position ``(x_c, y_c, 0)`` (attachment at
+  CG height) is displaced vertically by ``Δ_c = z + x_c·sin φ + y_c·cos φ·sin ψ`` (roll about
+  the body x axis, then pitch; ``geometry="exact"``), and the station force (vertical, the
+  paper's wheel force) acts on the generalised coordinates through the exact Jacobian
+  ``∂Δ_c/∂q`` (virtual work). The kinetic energy is the paper's
+  ``T = ½(m_s ż² + J_y φ̇² + J_x ψ̇²)`` (Euler-angle rates used as body rates; gyroscopic terms
+  of order φ̇ψ̇ are neglected), so the model stays conservative: undamped, it conserves
+  ``T + m_s g z + Σ ∫F ds`` exactly. The wheel stays at its station's road position (the arm's
+  horizontal swing is not modelled). ``geometry="linear"`` uses ``Δ_c = z + x_c φ + y_c ψ``.
+- optional unsprung road-wheel masses (``wheels="unsprung"``) and roll (``dofs`` with
+  ``"roll"``).
+
+State order (absolute coordinates from the unloaded reference, where every spring is at zero
+compression on a flat road at height 0): the LTI state order of
+``hull_model(vehicle, dofs, wheels)`` — ``z, phi[, psi][, y...], z_dot, phi_dot[, ...]`` — then
+one first-order actuator-lag state ``f_act`` per actuated corner (when the actuator has a
+finite bandwidth). Inputs: road height ``w`` and velocity ``wdot`` under each corner (m, m/s)
+and the actuator input ``u`` per actuated corner (N per side; the lag's command, or the force
+itself for an ideal actuator).
+
+Every number of the vehicle enters the CasADi functions as a **parameter vector**, so the
+compiled simulation code depends only on the model's structure (see :mod:`tracksusp.jit`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from tracksusp.active.base import ActuatorSpec
+from tracksusp.characteristics import (
+    STOP_PROGRESSION,
+    STOP_STIFFNESS,
+    MonotoneTable,
+    damper_table,
+    spring_table,
+    stop_tangent_stiffness,
+)
+from tracksusp.errors import DesignError, NumericalError, check_choice, check_positive
+from tracksusp.geometry import HullGeometry, hull_geometry
+from tracksusp.lti import hull_matrices
+from tracksusp.vehicle import GRAVITY, Vehicle
+
+__all__ = [
+    "GEOMETRIES",
+    "StaticEquilibrium",
+    "NonlinearPlant",
+    "build_plant",
+    "effective_vehicle",
+]
+
+#: Hull-point kinematics: ``"exact"`` (sin/cos of the angles) or ``"linear"`` (small angles).
+GEOMETRIES = ("exact", "linear")
+
+#: Stop positions used when a travel is infinite (m of compression): far away, finite in C.
+_FAR = 1.0e6
+
+
+def effective_vehicle(vehicle: Vehicle, actuator: ActuatorSpec | None) -> Vehicle:
+    """``vehicle`` with the passive dampers removed at actuated stations when the actuator
+    ``replaces_damper``; otherwise ``vehicle`` itself."""
+    if actuator is None or not actuator.replaces_damper:
+        return vehicle
+    act = set(actuator.stations)
+    return dataclasses.replace(
+        vehicle,
+        stations=tuple(
+            dataclasses.replace(s, damper=None) if i in act else s
+            for i, s in enumerate(vehicle.stations, start=1)
+        ),
+    )
+
+
+@dataclass(frozen=True)
+class StaticEquilibrium:
+    """Computed static equilibrium under gravity on a flat road at height 0.
+
+    Attributes
+    ----------
+    q : ndarray, shape (n_p,)
+        Generalised coordinates at rest, from the unloaded reference (m, rad): ``z0`` (< 0, the
+        hull sinks), ``phi0``, [``psi0``], [wheel positions ``y0`` (unsprung)].
+    compression : ndarray, shape (n_corners,)
+        Static spring compression from the unloaded position per corner (m).
+    force : ndarray, shape (n_corners,)
+        Static station force on the hull per side (N), the preload.
+    contact_force : ndarray, shape (n_corners,)
+        Static ground contact force per side (N) (equal to ``force`` for rigid wheels).
+    residual : float
+        Largest generalised-force imbalance left by the solve (N or N·m).
+    iterations : int
+        Newton iterations used.
+    """
+
+    q: np.ndarray
+    compression: np.ndarray
+    force: np.ndarray
+    contact_force: np.ndarray
+    residual: float
+    iterations: int
+
+
+class _Params:
+    """Collects named parameter symbols and their numeric values into one vector."""
+
+    def __init__(self):
+        self.names: list[tuple[str, int]] = []
+        self.syms: list[ca.SX] = []
+        self.values: list[np.ndarray] = []
+        self.index: dict[str, slice] = {}
+        self._n = 0
+
+    def add(self, name: str, value) -> ca.SX:
+        v = np.atleast_1d(np.asarray(value, dtype=float)).ravel()
+        sym = ca.SX.sym(name, v.size)
+        self.names.append((name, v.size))
+        self.syms.append(sym)
+        self.values.append(v)
+        self.index[name] = slice(self._n, self._n + v.size)
+        self._n += v.size
+        return sym
+
+    def vector_sym(self) -> ca.SX:
+        return ca.vertcat(*self.syms)
+
+    def vector(self) -> np.ndarray:
+        return np.concatenate(self.values)
+
+
+class NonlinearPlant:
+    """The nonlinear hull model for one vehicle, degrees of freedom and wheel model.
+
+    Build it with :func:`build_plant`. The CasADi functions take ``(x, w, wdot, u, p)``:
+
+    - :attr:`rhs` → ``x_dot``;
+    - :attr:`outputs` → the named signals :attr:`output_names` (deviations from static
+      equilibrium where the LTI model has the same name).
+
+    Attributes
+    ----------
+    vehicle : Vehicle
+        The vehicle as simulated (dampers removed at actuated stations if the actuator
+        replaces them).
+    dofs, wheels, geometry : tuple of str, str, str
+    actuator : ActuatorSpec or None
+    geometry_ : HullGeometry
+        Corners, multiplicities and signal suffixes (shared with :mod:`tracksusp.lti`).
+    coords, states : tuple of str
+        Generalised-coordinate and state names (LTI order, then ``f_act`` lag states).
+    actuated : tuple of int
+        Corner indices (0-based) carrying an actuator.
+    has_lag : bool
+        Whether the actuator force is a lag state (finite bandwidth).
+    p : ndarray
+        Parameter vector (all numbers of the model, static equilibrium included).
+    static : StaticEquilibrium
+    x_static : ndarray, shape (n_x,)
+        State at static equilibrium (velocities 0, actuator forces 0).
+    structure : tuple
+        Hashable description of everything that shapes the CasADi expressions (not the
+        numbers): equal structures share compiled code.
+    """
+
+    def __init__(self, vehicle, dofs, wheels, actuator, geometry, bump_stops, lift_off, stop):
+        self.vehicle = vehicle
+        self.dofs = tuple(dofs)
+        self.wheels = wheels
+        self.actuator = actuator
+        self.geometry = geometry
+        self.bump_stops = bool(bump_stops)
+        self.lift_off = bool(lift_off)
+        self.stop_stiffness, self.stop_progression = stop
+        geo = hull_geometry(vehicle, dofs)
+        self.geometry_: HullGeometry = geo
+        nc, nq = geo.G.shape
+        self.n_corners, self.n_dofs = nc, nq
+        rigid = wheels == "rigid"
+        self.n_p = nq + (0 if rigid else nc)
+        act_st = set(actuator.stations) if actuator is not None else set()
+        for i in act_st:
+            if not 1 <= i <= vehicle.n_stations:
+                raise DesignError(
+                    "actuator.stations", i, f"a station number from 1 to {vehicle.n_stations}"
+                )
+        self.actuated = tuple(c for c in range(nc) if geo.station[c] + 1 in act_st)
+        self.n_u = len(self.actuated)
+        self.has_lag = actuator is not None and actuator.time_constant > 0.0
+        self.n_lag = self.n_u if self.has_lag else 0
+        self.n_x = 2 * self.n_p + self.n_lag
+        coords = geo.coords + (() if rigid else tuple(f"y{s}" for s in geo.suffix))
+        self.coords = coords
+        self.states = (
+            coords
+            + tuple(_dot_name(c) for c in coords)
+            + tuple(f"f_act{geo.suffix[c]}" for c in self.actuated[: self.n_lag])
+        )
+        self.suffix = geo.suffix
+
+        st = [vehicle.stations[k] for k in geo.station]
+        self._springs = [spring_table(s) for s in st]
+        self._dampers = [s.damper for s in st]
+        self._damper_tables = [damper_table(s.damper) for s in st]
+        self.structure = (
+            "plant-v1",
+            self.dofs,
+            wheels,
+            geometry,
+            self.bump_stops,
+            self.lift_off,
+            tuple(None if t is None else t.n for t in self._springs),
+            tuple(None if t is None else t.n for t in self._damper_tables),
+            self.actuated,
+            self.has_lag,
+            len(vehicle.crew),
+        )
+        self._build()
+        self.static = self._solve_static()
+        self._set_static(self.static)
+        self.x_static = np.concatenate([self.static.q, np.zeros(self.n_p + self.n_lag)])
+
+    # ------------------------------------------------------------------------------------
+    # symbolic model
+    # ------------------------------------------------------------------------------------
+    def _build(self) -> None:
+        veh, geo = self.vehicle, self.geometry_
+        nc, nq, n_p = self.n_corners, self.n_dofs, self.n_p
+        rigid = self.wheels == "rigid"
+        P = _Params()
+        mass = P.add("mass", np.diag(geo.mass_matrix))
+        g = P.add("g", GRAVITY)
+        xc = P.add("x", veh.x[geo.station])
+        yc = P.add("y", geo.G[:, 2] if nq == 3 else np.zeros(nc))
+        mult = P.add("mult", geo.multiplicity)
+        C = P.add("C", geo.per_corner(veh.stiffness))
+        mu1 = P.add("mu1", [0.0 if d is None else d.compression for d in self._dampers])
+        mu2 = P.add("mu2", [0.0 if d is None else d.rebound for d in self._dampers])
+        spring_p = [
+            None if t is None else P.add(f"spring{c}", t.parameters())
+            for c, t in enumerate(self._springs)
+        ]
+        damper_p = [
+            None if t is None else P.add(f"damper{c}", t.parameters())
+            for c, t in enumerate(self._damper_tables)
+        ]
+        if self.bump_stops:
+            s_j = P.add("s_jounce", np.full(nc, _FAR))
+            s_r = P.add("s_rebound", np.full(nc, -_FAR))
+            k_stop = P.add("k_stop", self.stop_stiffness)
+            p_ref = P.add("p_ref", self.stop_progression)
+        if not rigid:
+            m_w = P.add("m_w", geo.per_corner([s.unsprung_mass for s in veh.stations]))
+            k_t = P.add("k_t", geo.per_corner([s.contact_stiffness for s in veh.stations]))
+        if self.has_lag:
+            tau = P.add("tau", np.full(self.n_lag, self.actuator.time_constant))
+        crew = P.add("crew", [v for c in veh.crew for v in (c.x, c.y, c.z)] or [0.0])
+        q0 = P.add("q0", np.zeros(n_p))
+        s0 = P.add("s0", np.zeros(nc))
+        F0 = P.add("F0", np.zeros(nc))
+        N0 = P.add("N0", np.zeros(nc))
+        self._P = P
+
+        x = ca.SX.sym("x", self.n_x)
+        w = ca.SX.sym("w", nc)
+        wd = ca.SX.sym("wdot", nc)
+        u = ca.SX.sym("u", self.n_u)
+        q, qd = x[:n_p], x[n_p : 2 * n_p]
+        qh, qhd = q[:nq], qd[:nq]
+        z, phi = qh[0], qh[1]
+        psi = qh[2] if nq == 3 else 0.0
+        if self.geometry == "exact":
+            delta = z + xc * ca.sin(phi) + yc * ca.cos(phi) * ca.sin(psi)
+        else:
+            delta = z + xc * phi + yc * psi
+        Jc = ca.jacobian(delta, qh)  # (nc, nq)
+        delta_dot = ca.mtimes(Jc, qhd)
+        if rigid:
+            s = w - delta
+            sd = wd - delta_dot
+        else:
+            yw, ywd = q[nq:], qd[nq:]
+            s = yw - delta
+            sd = ywd - delta_dot
+
+        f_spring, f_damp, f_stop, f_act = [], [], [], []
+        for c in range(nc):
+            tab = self._springs[c]
+            f_spring.append(
+                C[c] * s[c] if tab is None else MonotoneTable.expression(s[c], spring_p[c], tab.n)
+            )
+            dt_ = self._damper_tables[c]
+            if dt_ is not None:
+                f_damp.append(-MonotoneTable.expression(-sd[c], damper_p[c], dt_.n))
+            elif self._dampers[c] is None:
+                f_damp.append(ca.SX(0.0))
+            else:
+                f_damp.append(ca.if_else(sd[c] >= 0, mu1[c] * sd[c], mu2[c] * sd[c]))
+            if self.bump_stops:
+                pj = ca.fmax(s[c] - s_j[c], 0.0)
+                pr = ca.fmax(s_r[c] - s[c], 0.0)
+                f_stop.append(k_stop * (pj * (1 + pj / p_ref) - pr * (1 + pr / p_ref)))
+            else:
+                f_stop.append(ca.SX(0.0))
+        lag = x[2 * n_p :]
+        act_force = lag if self.has_lag else u
+        for c in range(nc):
+            if c in self.actuated:
+                f_act.append(act_force[self.actuated.index(c)])
+            else:
+                f_act.append(ca.SX(0.0))
+        Fs, Fd, Fst, Fa = (ca.vertcat(*v) for v in (f_spring, f_damp, f_stop, f_act))
+        F_unit = Fs + Fd + Fst + Fa
+        if rigid:
+            F_hull = ca.fmax(F_unit, 0.0) if self.lift_off else F_unit
+            contact = F_hull
+            lifted = ca.if_else(F_unit > 0, 0.0, 1.0)
+        else:
+            F_hull = F_unit
+            gap = w - q[nq:]
+            contact = k_t * (ca.fmax(gap, 0.0) if self.lift_off else gap)
+            lifted = ca.if_else(gap > 0, 0.0, 1.0)
+        Q = ca.mtimes(Jc.T, mult * F_hull)
+        Q[0] = Q[0] - mass[0] * g
+        qdd_h = Q / mass
+        parts = [qd, qdd_h]
+        if not rigid:
+            qdd_w = (-F_unit + contact) / m_w - g
+            parts = [qd, qdd_h, qdd_w]
+        if self.has_lag:
+            parts.append((u - lag) / tau)
+        xdot = ca.vertcat(*parts)
+        p = P.vector_sym()
+        args = [x, w, wd, u, p]
+        names = ["x", "w", "wdot", "u", "p"]
+        self.rhs = ca.Function("rhs", args, [xdot], names, ["xdot"])
+
+        # ---- named outputs -----------------------------------------------------------
+        out, onames = [], []
+
+        def put(name, expr):
+            onames.append(name)
+            out.append(expr)
+
+        for k, cname in enumerate(self.coords):
+            put(cname, q[k] - q0[k])
+        for k, cname in enumerate(self.coords):
+            put(_dot_name(cname), qd[k])
+        for k, sym in enumerate(geo.coords):
+            put(f"{sym}_acc", qdd_h[k])
+        sfx = geo.suffix
+        for c in range(nc):
+            put(f"defl{sfx[c]}", s0[c] - s[c])
+        for c in range(nc):
+            put(f"defl_dot{sfx[c]}", -sd[c])
+        for c in range(nc):
+            put(f"force{sfx[c]}", F_hull[c] - F0[c])
+        for c in range(nc):
+            put(f"force_total{sfx[c]}", F_hull[c])
+        for c in range(nc):
+            put(f"spring_force{sfx[c]}", Fs[c])
+        for c in range(nc):
+            put(f"damper_force{sfx[c]}", Fd[c])
+        for c in range(nc):
+            put(f"stop_force{sfx[c]}", Fst[c])
+        for c in range(nc):
+            put(f"contact{sfx[c]}", contact[c] - N0[c])
+        for c in range(nc):
+            put(f"contact_total{sfx[c]}", contact[c])
+        for c in range(nc):
+            put(f"lift_off{sfx[c]}", lifted[c])
+        for c in range(nc):
+            if self.bump_stops:
+                put(
+                    f"bump_stop{sfx[c]}",
+                    ca.if_else(s[c] > s_j[c], 1.0, ca.if_else(s[c] < s_r[c], -1.0, 0.0)),
+                )
+            else:
+                put(f"bump_stop{sfx[c]}", ca.SX(0.0))
+        for j, c in enumerate(self.actuated):
+            put(f"u{sfx[c]}", act_force[j])
+        for k, cp in enumerate(veh.crew):
+            cx, cy, cz = crew[3 * k], crew[3 * k + 1], crew[3 * k + 2]
+            if self.geometry == "exact":
+                pos = z + cx * ca.sin(phi) + (cy * ca.sin(psi) + cz * ca.cos(psi)) * ca.cos(phi)
+            else:
+                pos = z + cx * phi + cy * psi
+            Jp = ca.jacobian(pos, qh)
+            acc = ca.mtimes(Jp, qdd_h) + ca.mtimes(ca.jacobian(ca.mtimes(Jp, qhd), qh), qhd)
+            put(f"acc_{cp.name}", acc)
+        for c in range(nc):
+            put(f"w{sfx[c]}", w[c])
+        for c in range(nc):
+            put(f"wdot{sfx[c]}", wd[c])
+        self.output_names = tuple(onames)
+        self.outputs = ca.Function("outputs", args, [ca.vertcat(*out)], names, ["y"])
+        # pieces used by the static solve and the energy checks
+        self._static_fun = ca.Function(
+            "static_parts", args, [Fs, F_hull, contact, s], names, ["Fs", "F", "N", "s"]
+        )
+        self.p = P.vector()
+        self.parameter_layout = tuple(P.names)
+
+    # ------------------------------------------------------------------------------------
+    # static equilibrium
+    # ------------------------------------------------------------------------------------
+    def _zero_inputs(self):
+        nc = self.n_corners
+        return np.zeros(nc), np.zeros(nc), np.zeros(self.n_u)
+
+    def _solve_static(self) -> StaticEquilibrium:
+        n_p = self.n_p
+        qs = ca.SX.sym("q", n_p)
+        w0, wd0, u0 = self._zero_inputs()
+        xs = ca.vertcat(qs, ca.DM.zeros(n_p + self.n_lag))
+        acc = self.rhs(xs, w0, wd0, u0, self.p)[n_p : 2 * n_p]
+        Mdiag = self._mass_diag()
+        res = acc * Mdiag  # generalised force imbalance (N, N·m)
+        fres = ca.Function("res", [qs], [res, ca.jacobian(res, qs)])
+        # linear first guess: K q = gravity forces
+        hm = hull_matrices(self.vehicle, self.dofs, self.wheels)
+        grav = np.zeros(n_p)
+        grav[0] = -Mdiag[0] * GRAVITY
+        if self.wheels == "unsprung":
+            grav[self.n_dofs :] = -Mdiag[self.n_dofs :] * GRAVITY
+        q = np.linalg.solve(hm.K, grav)
+        scale = Mdiag[0] * GRAVITY
+        r = np.asarray(fres(q)[0]).ravel()
+        it = 0
+        for it in range(1, 101):  # noqa: B007
+            r_dm, J_dm = fres(q)
+            r = np.asarray(r_dm).ravel()
+            if np.max(np.abs(r)) <= 1e-11 * scale:
+                break
+            J = np.asarray(J_dm)
+            try:
+                dq = np.linalg.solve(J, -r)
+            except np.linalg.LinAlgError:
+                raise NumericalError("static equilibrium: singular stiffness") from None
+            lam, base = 1.0, np.max(np.abs(r))
+            while lam > 1e-4:
+                r_try = np.asarray(fres(q + lam * dq)[0]).ravel()
+                if np.max(np.abs(r_try)) < base or lam <= 1.5e-4:
+                    break
+                lam *= 0.5
+            q = q + lam * dq
+        else:
+            r = np.asarray(fres(q)[0]).ravel()
+        resid = float(np.max(np.abs(r)))
+        if not np.all(np.isfinite(q)) or resid > 1e-6 * scale:
+            raise NumericalError(
+                f"static equilibrium not found (imbalance {resid:.3g} after {it} iterations)"
+            )
+        x = np.concatenate([q, np.zeros(n_p + self.n_lag)])
+        Fs, F, N, s = (np.asarray(v).ravel() for v in self._static_fun(x, w0, wd0, u0, self.p))
+        if np.any(F <= 0) or np.any(N <= 0):
+            raise NumericalError("static equilibrium has a wheel off the ground")
+        return StaticEquilibrium(q, s, F, N, resid, it)
+
+    def _mass_diag(self) -> np.ndarray:
+        m = np.diag(self.geometry_.mass_matrix)
+        if self.wheels == "unsprung":
+            mw = self.geometry_.per_corner([s.unsprung_mass for s in self.vehicle.stations])
+            m = np.concatenate([m, mw])
+        return m
+
+    def _set_static(self, st: StaticEquilibrium) -> None:
+        idx = self._P.index
+        p = self.p
+        p[idx["q0"]] = st.q
+        p[idx["s0"]] = st.compression
+        p[idx["F0"]] = st.force
+        p[idx["N0"]] = st.contact_force
+        if self.bump_stops:
+            st_k = self.geometry_.station
+            jt = np.array([self.vehicle.stations[k].jounce_travel for k in st_k])
+            rt = np.array([self.vehicle.stations[k].rebound_travel for k in st_k])
+            p[idx["s_jounce"]] = np.where(np.isfinite(jt), st.compression + jt, _FAR)
+            p[idx["s_rebound"]] = np.where(np.isfinite(rt), st.compression - rt, -_FAR)
+
+    # ------------------------------------------------------------------------------------
+    # public helpers
+    # ------------------------------------------------------------------------------------
+    def parameter(self, name: str) -> np.ndarray:
+        """The numeric value of one named parameter (a copy)."""
+        return self.p[self._P.index[name]].copy()
+
+    def evaluate(self, x, w=None, wdot=None, u=None) -> dict[str, np.ndarray]:
+        """Named outputs at one state (numpy), road and actuator input default 0."""
+        w0, wd0, u0 = self._zero_inputs()
+        y = self.outputs(
+            x,
+            w0 if w is None else w,
+            wd0 if wdot is None else wdot,
+            u0 if u is None else u,
+            self.p,
+        )
+        y = np.asarray(y).ravel()
+        return dict(zip(self.output_names, y, strict=True))
+
+    def linearize(self) -> dict[str, np.ndarray]:
+        """Jacobians at static equilibrium, road 0, actuator input 0.
+
+        Returns
+        -------
+        dict
+            ``A`` (n_x, n_x), ``Bw`` and ``Bwd`` (n_x, n_corners), ``Bu`` (n_x, n_u), in the
+            state order :attr:`states` (the LTI order for the hull and wheels).
+        """
+        x = ca.SX.sym("x", self.n_x)
+        w = ca.SX.sym("w", self.n_corners)
+        wd = ca.SX.sym("wd", self.n_corners)
+        u = ca.SX.sym("u", self.n_u)
+        f = self.rhs(x, w, wd, u, self.p)
+        jac = ca.Function(
+            "linearization",
+            [x, w, wd, u],
+            [ca.jacobian(f, x), ca.jacobian(f, w), ca.jacobian(f, wd), ca.jacobian(f, u)],
+        )
+        w0, wd0, u0 = self._zero_inputs()
+        A, Bw, Bwd, Bu = (np.asarray(m) for m in jac(self.x_static, w0, wd0, u0))
+        return {"A": A, "Bw": Bw, "Bwd": Bwd, "Bu": Bu}
+
+    def max_eigenvalue(self, with_stops: bool = True) -> float:
+        """Estimate of the largest eigenvalue magnitude of the model (1/s).
+
+        From the linearisation at static equilibrium, with every corner's jounce stop
+        engaged at :data:`~tracksusp.characteristics.STOP_REFERENCE_PENETRATION` when
+        ``with_stops`` (the stiffest state a run is expected to visit), and the larger damper
+        coefficient of each damper.
+        """
+        veh = self.vehicle
+        stations = []
+        k_extra = (
+            stop_tangent_stiffness(stiffness=self.stop_stiffness, progression=self.stop_progression)
+            if (with_stops and self.bump_stops)
+            else 0.0
+        )
+        for i, s in enumerate(veh.stations):
+            d = s.damper
+            mu = 0.0 if d is None else max(d.compression, d.rebound)
+            tab = damper_table(d)
+            if tab is not None:
+                mu = max(mu, float(np.max(np.abs(tab.slopes))))
+            spring = spring_table(s)
+            C = s.stiffness if spring is None else float(np.max(spring.derivative(spring.knots)))
+            stations.append(
+                dataclasses.replace(
+                    s,
+                    stiffness=C + k_extra,
+                    damper=None if mu == 0.0 else type(d)(mu, mu),
+                    spring_deflection=None,
+                    spring_force=None,
+                )
+            )
+            del i
+        hm = hull_matrices(
+            dataclasses.replace(veh, stations=tuple(stations)), self.dofs, self.wheels
+        )
+        n = hm.M.shape[0]
+        Minv = np.linalg.inv(hm.M)
+        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ hm.K, -Minv @ hm.D]])
+        lam = float(np.max(np.abs(np.linalg.eigvals(A))))
+        if self.has_lag:
+            lam = max(lam, 1.0 / self.actuator.time_constant)
+        return lam
+
+
+def _dot_name(coord: str) -> str:
+    if "[" in coord:
+        base, rest = coord.split("[", 1)
+        return f"{base}_dot[{rest}"
+    return f"{coord}_dot"
+
+
+def build_plant(
+    vehicle: Vehicle,
+    dofs=("bounce", "pitch"),
+    wheels: str = "rigid",
+    actuator: ActuatorSpec | None = None,
+    *,
+    geometry: str = "exact",
+    bump_stops: bool = True,
+    lift_off: bool = True,
+    stop_stiffness: float = STOP_STIFFNESS,
+    stop_progression: float = STOP_PROGRESSION,
+) -> NonlinearPlant:
+    """Build the nonlinear plant and solve its static equilibrium.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    dofs : tuple of str
+        ``("bounce", "pitch")`` (sides lumped) or ``("bounce", "pitch", "roll")``.
+    wheels : {"rigid", "unsprung"}
+    actuator : ActuatorSpec, optional
+        Force actuators (limit applied by the caller, lag as plant states).
+    geometry : {"exact", "linear"}
+        Hull-point kinematics (see the module docstring).
+    bump_stops : bool
+        Model the jounce/rebound stops beyond each station's travel.
+    lift_off : bool
+        One-sided wheel–ground contact (rigid: station force ≥ 0).
+    stop_stiffness : float
+        Initial stop rate per side (N/m), default :data:`~tracksusp.characteristics.STOP_STIFFNESS`.
+    stop_progression : float
+        Stop progression length (m), default
+        :data:`~tracksusp.characteristics.STOP_PROGRESSION`.
+
+    Returns
+    -------
+    NonlinearPlant
+
+    Raises
+    ------
+    DesignError
+        Bad arguments, or unsprung wheels without positive masses / contact stiffnesses.
+    NumericalError
+        No static equilibrium with every wheel on the ground.
+    """
+    if not isinstance(vehicle, Vehicle):
+        raise DesignError("vehicle", vehicle, "a tracksusp Vehicle")
+    check_choice("wheels", wheels, ("rigid", "unsprung"))
+    check_choice("geometry", geometry, GEOMETRIES)
+    if actuator is not None and not isinstance(actuator, ActuatorSpec):
+        raise DesignError("actuator", actuator, "an ActuatorSpec or None")
+    check_positive("stop_stiffness", stop_stiffness, "N/m")
+    check_positive("stop_progression", stop_progression, "m")
+    veh = effective_vehicle(vehicle, actuator)
+    if wheels == "unsprung":
+        hull_matrices(veh, dofs, wheels)  # validates masses and contact stiffnesses
+    if not math.isfinite(stop_stiffness):
+        raise DesignError("stop_stiffness", stop_stiffness, "a finite rate (N/m)")
+    return NonlinearPlant(
+        veh,
+        dofs,
+        wheels,
+        actuator,
+        geometry,
+        bump_stops,
+        lift_off,
+        (float(stop_stiffness), float(stop_progression)),
+    )
