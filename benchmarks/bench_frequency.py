@@ -1,8 +1,8 @@
 """Pitch-amplitude map speed: tracksusp's modal evaluation against a python-control loop.
 
 A 300 speeds × 300 wavelengths map of the M113's pitch amplitude on sine roads, for the 2-DOF
-rigid-wheel model and for the roll + unsprung-wheel model (26 states, 20 road inputs... 10 for
-unsprung wheels), computed
+rigid-wheel model (4 states) and for the roll + unsprung-wheel model (26 states, 10 road
+inputs), computed
 
 * by ``tracksusp.frequency.road_response`` on the speed × wavelength grid (modal, vectorised;
   the time includes building the model and its eigen-decomposition), and by its batched

@@ -199,7 +199,9 @@ def _bands_one(ph, lam, height, limit, max_speed, n_grid, model, output, unit) -
     # refine interior extrema on the wrong side of the limit (a hidden crossing)
     extra = []
     for i in range(1, len(V) - 1):
-        if g[i] >= g[i - 1] and g[i] >= g[i + 1] and g[i] <= 0.0 and np.isfinite(g[i]):
+        # only extrema near the limit: a peak rising from below limit/2 to above the limit
+        # within one grid step would be a lightly damped mode, whose resonance is on the grid
+        if g[i] > g[i - 1] and g[i] >= g[i + 1] and -0.5 * limit < g[i] <= 0.0:
             r = scipy.optimize.minimize_scalar(
                 lambda v: -f(v),
                 bounds=(V[i - 1], V[i + 1]),
@@ -208,7 +210,7 @@ def _bands_one(ph, lam, height, limit, max_speed, n_grid, model, output, unit) -
             )
             if -r.fun > 0.0:
                 extra.append(r.x)
-        elif g[i] <= g[i - 1] and g[i] <= g[i + 1] and g[i] > 0.0:
+        elif g[i] < g[i - 1] and g[i] <= g[i + 1] and 0.0 < g[i] < limit:
             r = scipy.optimize.minimize_scalar(
                 f, bounds=(V[i - 1], V[i + 1]), method="bounded", options={"xatol": 1e-9}
             )

@@ -108,7 +108,7 @@ def road_response(
     -------
     complex or ndarray of complex, shape ``broadcast(speed, wavelength)``
         ``H`` with ``y(t) = A·|H|·sin(ωt + ∠H)``, ``ω = 2πV/λ``, in the output's SI unit per m
-        of road amplitude. Non-finite only at an exact undamped resonance.
+        of road amplitude. At an exact undamped resonance: non-finite or huge (~1/eps).
     """
     V, lam = _speed_wavelength(speed, wavelength)
     if output in AMPLITUDE_OUTPUTS:

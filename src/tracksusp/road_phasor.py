@@ -15,7 +15,8 @@ If the eigenvector matrix is ill-conditioned (a nearly defective ``A``), batched
 of the stacked ``(jωI − A)`` are used instead (``method="solve"`` forces them).
 
 At an exact undamped resonance (``jω`` equal to a purely imaginary eigenvalue) the response is
-unbounded: the value returned there is non-finite (``inf``/``nan``), never an exception. Modes
+unbounded: the value returned there is non-finite (``inf``/``nan``) or, after rounding, huge
+(of the order of the response divided by machine epsilon) — never an exception. Modes
 that the chosen output cannot see (or the road cannot excite) to rounding precision — e.g. the
 exactly undamped wheel-hop combination of the M113's undamped stations 3 and 4 that leaves the
 hull still — are dropped, since their residue is rounding noise divided by a rounding-noise
