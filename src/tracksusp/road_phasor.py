@@ -226,11 +226,10 @@ def output_unit(output: str) -> str:
     raise DesignError("output", output, "a known output name")
 
 
-def _resolve(vehicle: Vehicle, model: Model, output: str):
+def _resolve(vehicle: Vehicle, model: Model, output: str, labels):
     """(label rows, scale per row) for an output; ``travel`` gives several rows."""
     if not isinstance(output, str):
         raise DesignError("output", output, "an output name such as 'pitch'")
-    labels = _base_labels(vehicle, model)
     name = ALIASES.get(output, output)
     m = re.match(r"^travel([LR]?)(\[(\d+)\])?$", name)
     if m and (m.group(2) is not None or output == "travel"):
@@ -301,11 +300,11 @@ class RoadPhasor:
         check_choice("method", method, ("auto", "modal", "solve"))
         self.model = model
         self.output = output
-        rows, scale = _resolve(vehicle, model, output)
-        self.rows = tuple(rows)
-        self.scale = scale
         sys = hull_model(vehicle, model.dofs, model.wheels)
         labels = list(sys.output_labels)
+        rows, scale = _resolve(vehicle, model, output, labels)
+        self.rows = tuple(rows)
+        self.scale = scale
         idx = [labels.index(r) for r in rows]
         A = np.asarray(sys.A, dtype=float)
         B = np.asarray(sys.B, dtype=float)
