@@ -133,6 +133,7 @@ class BlockIntegrator:
         self._block = self._cs[f"rk4_block_{self.n_step}"]
         self._omap = self._cs[f"outputs_map_{self.n_out}"]
         self._one = self._cs["outputs_one"]
+        self._one_buf = None
 
     @property
     def compiled(self) -> bool:
@@ -237,7 +238,18 @@ class BlockIntegrator:
 
     def output_one(self, x, w, wd, u) -> np.ndarray:
         """Named outputs at one sample, shape (n_outputs,)."""
-        return self._one(x, w, wd, u, self.plant.p).full().ravel()
+        if self._one_buf is None:
+            self._one_buf = self._one.buffer()
+        buf, ev = self._one_buf
+        args = [np.ascontiguousarray(a, dtype=float) for a in (x, w, wd, u)]
+        out = np.empty(len(self.plant.output_names))
+        for i, a in enumerate(args):
+            if a.size:
+                buf.set_arg(i, _mv(a))
+        buf.set_arg(4, _mv(self.plant.p))
+        buf.set_res(0, _mv(out))
+        ev()
+        return out
 
 
 def _mv(a: np.ndarray) -> memoryview:

@@ -206,7 +206,7 @@ class _ModalRecursion:
 
     def run(self, x0: np.ndarray, g: np.ndarray) -> np.ndarray:
         """States x_1..x_n (shape (n, n_x)) for g of shape (n, n_x)."""
-        if not self.modal:
+        if not self.modal or g.shape[0] <= 64:  # short runs: the plain loop is cheaper
             out = np.empty_like(g)
             x = x0
             for k in range(g.shape[0]):
@@ -472,9 +472,32 @@ class _ControllerView:
         # corner maps: controller corner -> list of plant corners (averaged)
         self.to_plant = self._corner_map(self.ctrl_geo, self.plant_geo)
         self.to_ctrl = self._corner_map(self.plant_geo, self.ctrl_geo)
-        # state extraction: list of (kind, data) per controller state
-        self.state_rows = [self._state_source(s) for s in self.ctrl_states]
+        # selection matrices: measurement pieces = S @ (plant outputs)
+        ny = len(names)
+        self.Sx = np.zeros((len(self.ctrl_states), ny))
+        for i, st in enumerate(self.ctrl_states):
+            kind, rows = self._state_source(st)
+            for r in rows:
+                self.Sx[i, r] += 1.0 / len(rows)
+        self.Sd = self._corner_selector("defl", ny)
+        self.Sdd = self._corner_selector("defl_dot", ny)
+        self.Sa = np.zeros((self.ctrl_geo.n_dofs, ny))
+        for i, c in enumerate(self.ctrl_geo.coords):
+            if f"{c}_acc" in self.index:
+                self.Sa[i, self.index[f"{c}_acc"]] = 1.0
         self.force_map = self._force_map(runner.actuated)
+        Su = np.zeros((len(runner.actuated), ny))
+        for i, c in enumerate(runner.actuated):
+            Su[i, self.index["u" + self.plant_geo.suffix[c]]] = 1.0
+        self.Sf = np.linalg.pinv(self.force_map) @ Su if Su.size else np.zeros((0, ny))
+        self.same_corners = self.ctrl_geo.suffix == self.plant_geo.suffix
+
+    def _corner_selector(self, base: str, ny: int) -> np.ndarray:
+        S = np.zeros((self.ctrl_geo.n_corners, ny))
+        for c, pcs in enumerate(self.to_ctrl):
+            for p in pcs:
+                S[c, self.index[base + self.plant_geo.suffix[p]]] += 1.0 / len(pcs)
+        return S
 
     @staticmethod
     def _corner_map(src: HullGeometry, dst: HullGeometry) -> list[list[int]]:
@@ -533,26 +556,17 @@ class _ControllerView:
                 T[i, j] = 1.0 / len(js)
         return T
 
-    def corner_values(self, y: np.ndarray, base: str) -> np.ndarray:
-        out = np.empty(self.ctrl_geo.n_corners)
-        for c, pcs in enumerate(self.to_ctrl):
-            out[c] = np.mean([y[self.index[base + self.plant_geo.suffix[p]]] for p in pcs])
-        return out
-
-    def measurement(self, t: float, y: np.ndarray, u_plant: np.ndarray) -> Measurement:
-        x = np.empty(len(self.ctrl_states))
-        for i, (kind, rows) in enumerate(self.state_rows):
-            x[i] = 0.0 if kind == "zero" else float(np.mean(y[rows]))
-        w, wd = corner_road(self.road, self.ctrl_geo, self.station_x, self.speed, [t], self.start)
-        hull = [
-            y[self.index[f"{c}_acc"]] if f"{c}_acc" in self.index else 0.0
-            for c in self.ctrl_geo.coords
-        ]
-        # delivered force at the controller's actuated corners
-        pf = np.array([y[self.index["u" + self.plant_geo.suffix[c]]] for c in self.runner.actuated])
-        force = np.linalg.pinv(self.force_map) @ pf if pf.size else np.zeros(len(self.ctrl_act))
+    def measurement(self, t: float, k: int, y: np.ndarray) -> Measurement:
+        """The Measurement at output sample ``k`` (time ``t``) from the plant outputs ``y``."""
+        if self.same_corners:
+            w, wd = self.runner.W[k], self.runner.WD[k]
+        else:
+            w2, wd2 = corner_road(
+                self.road, self.ctrl_geo, self.station_x, self.speed, [t], self.start
+            )
+            w, wd = w2[0], wd2[0]
         road, geo, sx, V, x0 = self.road, self.ctrl_geo, self.station_x, self.speed, self.start
-        lo, hi = road.domain
+        hi = road.domain[1]
 
         def preview(tau):
             tau = np.atleast_1d(np.asarray(tau, dtype=float))
@@ -561,16 +575,15 @@ class _ControllerView:
             tmax = (hi - x0 - float(np.max(sx))) / V if math.isfinite(hi) else math.inf
             return corner_road(road, geo, sx, V, np.minimum(tt, tmax), x0)
 
-        del lo
         return Measurement(
             t=t,
-            x=x,
-            w=w[0],
-            wdot=wd[0],
-            defl=self.corner_values(y, "defl"),
-            defl_dot=self.corner_values(y, "defl_dot"),
-            hull_acc=np.array(hull, dtype=float),
-            force=force,
+            x=self.Sx @ y,
+            w=np.array(w),
+            wdot=np.array(wd),
+            defl=self.Sd @ y,
+            defl_dot=self.Sdd @ y,
+            hull_acc=self.Sa @ y,
+            force=self.Sf @ y,
             preview=preview,
             speed=V,
         )
@@ -847,7 +860,7 @@ def _control_loop(runner, controller, vehicle, road, V, x0, Xall, N, m, dt):
         k1 = min(k0 + m, N)
         tk = k0 * dt
         y = runner.output_one(x, k0, u_prev)
-        meas = view.measurement(tk, y, u_prev)
+        meas = view.measurement(tk, k0, y)
         c0 = _time.perf_counter()
         f = controller.force(meas)
         t_ctrl += _time.perf_counter() - c0
