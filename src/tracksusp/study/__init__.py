@@ -44,7 +44,7 @@ from tracksusp.study.ride_speed import (
     time_domain_evaluator,
 )
 from tracksusp.study.roads import SweepRoad, as_sweep_road
-from tracksusp.study.sweep import sweep, sweep_cases
+from tracksusp.study.sweeps import sweep, sweep_cases
 
 __all__ = [
     "paper_figure",

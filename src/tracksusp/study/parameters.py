@@ -278,9 +278,8 @@ def parameter(name: str, modifiers: dict | None = None) -> Parameter:
         return Parameter(name, "design", "", "user modifier", func)
     if name in PARAMETERS:
         return PARAMETERS[name]
-    raise DesignError(
-        "param", name, "a sweep parameter: " + ", ".join(sorted(PARAMETERS)) + " (or a modifier)"
-    )
+    known = sorted(n for n, q in PARAMETERS.items() if q.kind != "run")
+    raise DesignError("param", name, "a sweep parameter: " + ", ".join(known) + " (or a modifier)")
 
 
 #: Sweep axes that are not parameters.

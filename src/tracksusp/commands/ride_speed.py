@@ -1,0 +1,138 @@
+"""``tracksusp ride-speed``: ride-limited speeds per ISO 8608 class (6 W, ISO 2631-1 comfort)."""
+
+from __future__ import annotations
+
+import math
+
+from tracksusp.commands._common import add_command, add_design_argument, load_vehicle, print_json
+from tracksusp.errors import DesignError
+
+EXAMPLES = """  tracksusp ride-speed
+  tracksusp ride-speed --compare m113_soft m113_stiff m113_all_dampers --plot ride_speed.png
+  tracksusp ride-speed --classes C,D,E --criteria ap=6,aw=0.63 --json
+  tracksusp ride-speed --verify          (check the first 6 W speed by a time simulation)
+"""
+
+
+def register(sub) -> None:
+    p = add_command(
+        sub,
+        "ride-speed",
+        "ride-limited speed per road class: 6 W absorbed power and ISO 2631-1 comfort levels",
+        EXAMPLES,
+        run,
+    )
+    add_design_argument(p)
+    p.add_argument(
+        "--compare",
+        nargs="*",
+        default=[],
+        metavar="DESIGN",
+        help="more designs for the table and chart",
+    )
+    p.add_argument("--classes", default=None, help="ISO 8608 classes, e.g. B,C,D,E (default: A..H)")
+    p.add_argument(
+        "--criteria",
+        default="ap=6,aw=0.315,aw=0.63,aw=1.0",
+        help="limits: ap=W (absorbed power), aw=m/s² (ISO 2631-1 a_w)",
+    )
+    p.add_argument(
+        "--max-speed-kmh",
+        type=float,
+        default=None,
+        help="search up to this speed (default 108 km/h)",
+    )
+    p.add_argument("--plot", default=None, metavar="FILE", help="chart of speed against roughness")
+    p.add_argument("--csv", default=None, metavar="FILE", help="write the table as CSV")
+    p.add_argument(
+        "--verify", action="store_true", help="time-domain check of the first 6 W speed found"
+    )
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+
+
+def run(args) -> int:
+    from tracksusp.design import load_design
+    from tracksusp.study import Criterion, ride_speed_table
+
+    vehicle = load_vehicle(args)
+    settings = vehicle.extras.get("study") or {}
+    designs = {vehicle.name: vehicle}
+    for d in args.compare:
+        v = load_design(d)
+        designs[v.name if v.name not in designs else d] = v
+    classes = args.classes.split(",") if args.classes else settings.get("classes", list("ABCDEFGH"))
+    classes = [c.strip().upper() for c in classes if c.strip()]
+    criteria = [Criterion.parse(c) for c in args.criteria.split(",") if c.strip()]
+    if not criteria:
+        raise DesignError("--criteria", args.criteria, "one or more limits such as ap=6,aw=0.63")
+    if args.max_speed_kmh is not None:
+        if not (args.max_speed_kmh > 0.5 * 3.6 and math.isfinite(args.max_speed_kmh)):
+            raise DesignError("--max-speed-kmh", args.max_speed_kmh, "a speed above 1.8 km/h")
+        vmax = args.max_speed_kmh / 3.6
+    else:
+        vmax = settings.get("max_speed", 30.0)
+    table = ride_speed_table(designs, classes, criteria, speed_range=(0.5, vmax))
+    out = {"speed_range_kmh": [1.8, 3.6 * vmax], "rows": table.to_dict("records")}
+    if args.verify:
+        out["verify"] = _verify(designs, table)
+    if args.csv:
+        from tracksusp.study import write_csv
+
+        write_csv(table, args.csv)
+    if args.plot:
+        from tracksusp.fileio import atomic_path
+        from tracksusp.plots.study import plot_ride_speed
+
+        fig = plot_ride_speed(table, max_speed_kmh=3.6 * vmax)
+        with atomic_path(args.plot) as tmp:
+            fig.savefig(tmp, dpi=120)
+    if args.json:
+        print_json(out)
+        return 0
+    for name in designs:
+        sub = table[table.design == name]
+        print(
+            f"{name}: ride-limited speed (km/h) on ISO 8608 roads (frequency-domain route, linear model)"
+        )
+        piv = sub.pivot_table(
+            index="road_class", columns="criterion", values="speed_kmh", sort=False
+        )
+        piv = piv[[c.label for c in criteria]]
+        text = piv.map(
+            lambda s: (
+                f"> {3.6 * vmax:.0f}"
+                if not math.isfinite(s)
+                else ("< 1.8" if s == 0 else f"{s:.1f}")
+            )
+        )
+        print(text.to_string())
+        print()
+    if "verify" in out:
+        v = out["verify"]
+        if v:
+            print(
+                f"time-domain check ({v['design']}, class {v['road_class']}, {v['speed_kmh']:.1f} km/h, "
+                f"{v['duration_s']:.0f} s linear): absorbed power {v['absorbed_power_time']:.2f} W "
+                f"(frequency route {v['absorbed_power_frequency']:.2f} W)"
+            )
+    return 0
+
+
+def _verify(designs, table) -> dict | None:
+    from tracksusp.study import time_domain_evaluator
+
+    found = table[(table.metric.str.startswith("absorbed_power")) & (table.status == "found")]
+    if found.empty:
+        return None
+    row = found.iloc[0]
+    duration = 120.0
+    ev = time_domain_evaluator(None, duration=duration, settle=5.0, model="linear", seed=1)
+    m = ev(designs[row.design], row.road_class, float(row.speed))
+    return {
+        "design": row.design,
+        "road_class": row.road_class,
+        "speed_kmh": float(row.speed_kmh),
+        "duration_s": duration,
+        "absorbed_power_frequency": float(row.limit),
+        "absorbed_power_time": float(m["absorbed_power_driver"]),
+    }

@@ -1,0 +1,240 @@
+"""``tracksusp sweep``: a parameter sweep to CSV (serial, process pool or Dask), written as it goes."""
+
+from __future__ import annotations
+
+import sys
+
+from tracksusp.commands._common import (
+    add_command,
+    add_design_argument,
+    load_vehicle,
+    parse_range,
+    print_json,
+)
+from tracksusp.errors import DesignError
+
+EXAMPLES = """  tracksusp sweep --param stiffness_scale=0.5:1.5:11 --speed-kmh 10:60:11 --road C -o results.csv
+  tracksusp sweep --param damping=5e3:40e3:8 --road sine:0.05:5 --speed-kmh 5:70:27 \\
+      --metrics pitch_amp,stroke_use -o damping.csv --plot damping.png
+  tracksusp sweep --param road_class=B,C,D --speed-kmh 20,40 --domain time --duration 30 \\
+      --model nonlinear --workers 2 -o time.csv
+  tracksusp sweep --param damper_stations=1+2+5,1+2+4+5,1+2+3+4+5 --road D --speed-kmh 30 -o d.csv
+  tracksusp sweep ... --dask tcp://scheduler:8786     (run the cases on a Dask cluster)
+  tracksusp sweep ... -o results.csv --resume         (after an interruption: finish the rest)
+"""
+
+
+def register(sub) -> None:
+    p = add_command(
+        sub, "sweep", "sweep design/road parameters and speeds; one CSV row per case", EXAMPLES, run
+    )
+    add_design_argument(p)
+    p.add_argument(
+        "--param",
+        action="append",
+        default=[],
+        metavar="NAME=VALUES",
+        help="a parameter and its values: 'a:b:n' (n points), 'a,b,c' or 'a'; repeat to cross "
+        "several (names: stiffness_scale, damping, damping_scale, compression, rebound, "
+        "damper_stations, sprung_mass, pitch_inertia, mass_scale, jounce_travel, road_height, "
+        "road_amplitude, wavelength, road_class, gd_n0, ...)",
+    )
+    p.add_argument(
+        "--speed-kmh", default=None, metavar="VALUES", help="speeds in km/h ('10:60:11', '20,40')"
+    )
+    p.add_argument(
+        "--road",
+        action="append",
+        default=[],
+        metavar="NAME",
+        help="ISO 8608 class letter, a [roads.NAME] of the design, or sine:HEIGHT:WAVELENGTH (m, full height); repeatable",
+    )
+    p.add_argument(
+        "--metrics", default=None, help="comma-separated metric names or globs (default: all)"
+    )
+    p.add_argument("--domain", choices=("frequency", "time"), default="frequency")
+    p.add_argument(
+        "--model", choices=("linear", "nonlinear"), default="linear", help="time-domain model"
+    )
+    p.add_argument("--duration", type=float, default=30.0, help="time-domain drive (s)")
+    p.add_argument(
+        "--settle", type=float, default=5.0, help="time-domain start transient left out (s)"
+    )
+    p.add_argument("--seed", type=int, default=0, help="base seed of the random roads")
+    p.add_argument(
+        "--seed-by", choices=("road", "case"), default="road", help="what a case's seed depends on"
+    )
+    p.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        metavar="CSV",
+        help="results file (written as the sweep runs)",
+    )
+    p.add_argument(
+        "--resume", action="store_true", help="keep the finished rows of --output, run the rest"
+    )
+    p.add_argument(
+        "--plot",
+        default=None,
+        metavar="FILE",
+        help="also draw the first metric against speed (or the first parameter)",
+    )
+    ex = p.add_mutually_exclusive_group()
+    ex.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="worker processes (default: all cores; 1 = serial)",
+    )
+    ex.add_argument(
+        "--dask", default=None, metavar="ADDRESS", help="Dask scheduler address (tcp://host:8786)"
+    )
+    p.add_argument(
+        "--progress", action="store_true", default=None, help="force the progress bar on"
+    )
+    p.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
+    p.add_argument("--json", action="store_true", help="print the rows as JSON records")
+
+
+def _parse_param(text: str, modifiers=None):
+    from tracksusp.study.parameters import parameter
+
+    if "=" not in text:
+        raise DesignError("--param", text, "NAME=VALUES, e.g. stiffness_scale=0.5:1.5:11")
+    name, spec = (s.strip() for s in text.split("=", 1))
+    p = parameter(name, modifiers)
+    if p.kind == "run":
+        raise DesignError("--param", name, "a design or road parameter (speeds go in --speed-kmh)")
+    if not spec:
+        raise DesignError(f"--param {name}", spec, "one or more values")
+    if p.numeric:
+        return name, [float(v) for v in parse_range(spec, f"--param {name}", positive=False)]
+    return name, [v.strip() for v in spec.split(",") if v.strip()]
+
+
+def _parse_road(text: str):
+    if text.lower().startswith("sine:"):
+        from tracksusp.road import SineRoad
+
+        parts = text.split(":")[1:]
+        try:
+            h, a = (float(x) for x in parts)
+        except ValueError:
+            raise DesignError(
+                "--road", text, "sine:HEIGHT:WAVELENGTH in m, e.g. sine:0.05:5"
+            ) from None
+        return text, SineRoad(h, a)
+    return text, text
+
+
+def _workers(args):
+    if args.dask:
+        return {"client": args.dask}
+    if args.workers is not None:
+        if args.workers < 1:
+            raise DesignError("--workers", args.workers, "a positive number of processes")
+        return (
+            {"executor": "serial"}
+            if args.workers == 1
+            else {"executor": "process", "workers": args.workers}
+        )
+    return {}
+
+
+def run(args) -> int:
+    from tracksusp.study import SweepInterrupted, sweep
+
+    vehicle = load_vehicle(args)
+    settings = vehicle.extras.get("study") or {}
+    params = dict(settings.get("params", {}))
+    for text in args.param:
+        name, values = _parse_param(text)
+        params[name] = values
+    if args.speed_kmh is not None:
+        speeds = parse_range(args.speed_kmh, "--speed-kmh") / 3.6
+    elif "speeds" in settings:
+        speeds = settings["speeds"]
+    else:
+        raise DesignError(
+            "--speed-kmh", None, "speeds in km/h, e.g. 10:60:11 (or study.speed_kmh in the design)"
+        )
+    road_args = args.road or settings.get("roads", [])
+    roads = dict(_parse_road(r) for r in road_args) or None
+    metrics = (
+        [m.strip() for m in args.metrics.split(",") if m.strip()]
+        if args.metrics
+        else settings.get("metrics")
+    )
+    progress = "auto" if args.progress is None else args.progress
+    try:
+        df = sweep(
+            vehicle,
+            params,
+            speeds=speeds,
+            roads=roads,
+            metrics=metrics,
+            domain=args.domain,
+            model=args.model,
+            duration=args.duration,
+            settle=args.settle,
+            seed=args.seed,
+            seed_by=args.seed_by,
+            out=args.output,
+            resume=args.resume,
+            progress=progress,
+            **_workers(args),
+        )
+    except SweepInterrupted as exc:
+        sys.stderr.write(
+            f"tracksusp sweep: interrupted: {len(exc.results)} of {exc.total} cases kept in "
+            f"{args.output}; run again with --resume to finish\n"
+        )
+        return 130
+    if args.plot:
+        _plot(df, params, metrics, args.plot)
+    n_err = int(df["error"].notna().sum()) if "error" in df else 0
+    if args.json:
+        print_json(df.to_dict("records"))
+    else:
+        print(
+            f"{len(df)} cases -> {args.output}"
+            + (f" ({n_err} failed: see the 'error' column)" if n_err else "")
+        )
+        shown = [c for c in df.columns if c not in ("key", "seed")]
+        print(df[shown].head(20).to_string(index=False, max_colwidth=30))
+        if len(df) > 20:
+            print(f"... {len(df) - 20} more rows in {args.output}")
+    return 0
+
+
+def _plot(df, params, metrics, path):
+    from tracksusp.fileio import atomic_path
+    from tracksusp.plots.study import plot_sweep
+
+    skip = {"case", "road", "controller", "speed", "speed_kmh", "seed", "key", "error", *params}
+    metric_cols = [c for c in df.columns if c not in skip and df[c].dtype.kind in "fi"]
+    if not metric_cols:
+        raise DesignError("--plot", path, "a sweep with numeric metrics to draw")
+    y = metric_cols[0]
+    names = list(params)
+    if df["speed"].nunique() > 1:
+        x, hue = (
+            "speed",
+            (
+                names[0]
+                if names
+                else ("road" if "road" in df and df["road"].nunique() > 1 else None)
+            ),
+        )
+    elif names:
+        x, hue = names[0], (names[1] if len(names) > 1 else None)
+    else:
+        x, hue = "speed", None
+    sub = df
+    for c in [*names, "road"]:  # hold the other axes at their first value
+        if c in sub and c not in (x, hue) and sub[c].nunique() > 1:
+            sub = sub[sub[c] == sub[c].iloc[0]]
+    fig = plot_sweep(sub, x, y, hue)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=120)
