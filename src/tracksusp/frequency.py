@@ -223,7 +223,7 @@ class Transmissibility:
             _TWO_PI * self.frequency[order],
             inputs=["w"],
             outputs=[self.output],
-            name=f"road, {self.fixed} {self.fixed_value:g} {what}",
+            name=f"road, {self.fixed} {self.fixed_value:g} {what}".replace(".", "_"),
         )
 
 

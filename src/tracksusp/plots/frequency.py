@@ -12,6 +12,7 @@ from collections.abc import Sequence
 import control
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import NullFormatter
 
 from tracksusp.bands import ResponseMap, SpeedBands
 from tracksusp.frequency import Transmissibility
@@ -83,6 +84,8 @@ def plot_transmissibility(
         axs[1].grid(True, alpha=0.3)
     axs[-1].set_xlabel(xlabel)
     axs[-1].set_xscale(xscale)
+    if xscale == "log":
+        axs[-1].xaxis.set_minor_formatter(NullFormatter())
     fig.suptitle(title or f"road transmissibility: {curves[0].output} ({curves[0].model.label})")
     return fig
 
@@ -103,6 +106,9 @@ def plot_bode(
     axs = np.array(fig.subplots(2, 1, sharex=True)).reshape(2, 1)
     kw = {} if labels is None else {"label": list(labels)}
     control.bode_plot(resp, ax=axs, Hz=True, dB=False, title=title or "Bode plot", **kw)
+    fig.suptitle(title or "Bode plot")
+    for ax in axs.ravel():
+        ax.xaxis.set_minor_formatter(NullFormatter())
     return fig
 
 
