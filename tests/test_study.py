@@ -213,3 +213,175 @@ def test_spectral_speed_sweep_matches_direct_calls(vehicle):
         ref["absorbed_power_driver"], rel=1e-12
     )
     assert math.isfinite(df["aw_driver"].iloc[0])
+
+
+# ---------------------------------------------------------------------------------------------
+# the paper's parametric study (Figs. 13-16)
+# ---------------------------------------------------------------------------------------------
+def _pitch_amp(vehicle, speed, a=5.0, h=0.05):
+    from tracksusp.ride import sine_steady_state
+
+    return sine_steady_state(vehicle, speed, a, h)["pitch_amp"]
+
+
+def test_softer_springs_give_smaller_amplitude_on_the_paper_case(vehicle):
+    """Fig. 13. At the paper-like case (2 Hz, ≈ 1.9 × the pitch frequency) the hull is in its
+    isolation range, where a base-excited oscillator's transmissibility grows with stiffness:
+    softer springs, smaller amplitude -- in the linear model and in the nonlinear one."""
+    from tracksusp.study import PAPER_CASE, paper_figure
+
+    amps = [_pitch_amp(scale_stiffness(vehicle, s), PAPER_CASE.speed) for s in (0.5, 1.0, 1.5)]
+    assert amps[0] < amps[1] < amps[2]
+    fig = paper_figure(vehicle, 13, model="nonlinear")
+    steady = fig.steady.set_index("value")["pitch_amp"]
+    assert steady[0.5] < steady[1.0] < steady[1.5]
+    s = fig.summary
+    assert np.all(np.diff(s.loc[s.value >= 0.5, "pitch_amp"]) > 0)
+
+
+def test_softer_springs_are_not_better_below_the_pitch_resonance(vehicle):
+    """Where the paper's finding does not hold: at 3 m/s on a = 5 m (0.6 Hz, below the soft
+    design's 0.74 Hz pitch resonance) softening moves the resonance towards the excitation and
+    the amplitude grows."""
+    amps = [_pitch_amp(scale_stiffness(vehicle, s), 3.0) for s in (0.5, 1.0, 1.5)]
+    assert amps[0] > amps[1] > amps[2]
+
+
+def test_more_damping_lowers_the_resonant_amplitude(vehicle):
+    """Fig. 14: the resonant (largest over speed) pitch amplitude falls as μ grows; in the
+    isolation range (the paper-like case) more damping passes more road velocity: larger."""
+    from tracksusp.study import paper_figure
+
+    fig = paper_figure(
+        vehicle,
+        14,
+        model="linear",
+        values=[8e3, 16e3, 32e3],
+        summary_values=[4e3, 8e3, 16e3, 32e3, 64e3],
+    )
+    res = fig.summary["resonant_pitch_amp"].to_numpy()
+    assert np.all(np.diff(res) < 0)
+    assert np.all(np.diff(fig.summary["pitch_amp"].to_numpy()) > 0)
+    # resonance moves to lower speed as damping grows (damped frequency below the natural one)
+    assert np.all(np.diff(fig.summary["resonant_speed"].to_numpy()) <= 0)
+
+
+def test_amplitude_is_linear_in_road_amplitude_in_the_linear_model(vehicle):
+    """Fig. 16: linear time histories scale exactly with h and match the exact steady state;
+    the nonlinear model follows for small h and falls below once wheels lift off."""
+    from tracksusp.study import paper_figure
+
+    lin = paper_figure(vehicle, 16, model="linear", values=[0.025, 0.05, 0.1])
+    st = lin.steady.set_index("value")["pitch_amp"]
+    ratio = st / st.index.to_numpy()
+    np.testing.assert_allclose(ratio, ratio.iloc[0], rtol=1e-9)
+    exact = _pitch_amp(vehicle, lin.case.speed, h=0.05)
+    assert st[0.05] == pytest.approx(exact, rel=2e-3)
+    non = paper_figure(vehicle, 16, model="nonlinear", values=[0.025, 0.1]).steady.set_index(
+        "value"
+    )["pitch_amp"]
+    assert non[0.025] == pytest.approx(st[0.025], rel=0.03)
+    assert non[0.1] < 0.85 * st[0.1]
+
+
+def test_response_frequency_is_the_excitation_frequency(vehicle):
+    """Fig. 15: the steady response oscillates at q = 2πV/a, so its frequency RISES with speed
+    (the paper's text says it falls); above resonance the amplitude falls with speed."""
+    from tracksusp.study import paper_figure
+
+    fig = paper_figure(vehicle, 15, model="linear")
+    st = fig.steady
+    np.testing.assert_allclose(st["frequency_hz"], st["value"] / fig.case.wavelength, rtol=2e-3)
+    above = st[st["value"] > 6.0]["pitch_amp"].to_numpy()
+    assert len(above) >= 2 and np.all(np.diff(above) < 0)
+
+
+# ---------------------------------------------------------------------------------------------
+# ride-limited speed and optimisation
+# ---------------------------------------------------------------------------------------------
+def test_ride_limited_speeds_follow_linearity_across_classes(vehicle):
+    """Output variances are linear in G_d(n0) and the classes step by 4: a_w doubles and the
+    absorbed power quadruples from one class to the next, so the speed where class X+1 reaches
+    2·a_w (or 4·P) is the speed where class X reaches a_w (or P)."""
+    from tracksusp.study import Criterion, ride_limited_speed
+
+    for lo, hi in [("B", "C"), ("D", "E")]:
+        a = ride_limited_speed(vehicle, lo, Criterion("aw", 0.4), xtol=1e-6)
+        b = ride_limited_speed(vehicle, hi, Criterion("aw", 0.8), xtol=1e-6)
+        assert a.status == b.status == "found"
+        assert b.speed == pytest.approx(a.speed, rel=1e-5)
+    p = ride_limited_speed(vehicle, "D", Criterion("absorbed_power", 1.5), xtol=1e-6)
+    q = ride_limited_speed(vehicle, "E", Criterion("absorbed_power", 6.0), xtol=1e-6)
+    assert q.speed == pytest.approx(p.speed, rel=1e-5)
+
+
+def test_ride_limited_speed_edges(vehicle):
+    from tracksusp.study import Criterion, ride_limited_speed
+
+    assert (
+        ride_limited_speed(vehicle, "A", Criterion("absorbed_power", 6.0)).status == "not_reached"
+    )
+    r = ride_limited_speed(vehicle, "H", Criterion("aw", 0.315))
+    assert r.status == "exceeded" and r.speed == 0.0
+    with pytest.raises(DesignError, match="criterion"):
+        ride_limited_speed(vehicle, "C", "xyz=1")
+
+
+def test_six_watt_speed_verified_in_the_time_domain(vehicle):
+    """At the PSD route's 6 W speed on class E, a 100 s linear simulation absorbs 6 W within
+    the statistical tolerance of a mean square over T: relative std
+    sqrt(∫S_y² df / T)/∫S_y df, S_y the absorbed-power filter output PSD; 4σ + 0.5 %."""
+    from tracksusp.metrics import FT_PER_M
+    from tracksusp.ride import output_psd
+    from tracksusp.study import ride_limited_speed, time_domain_evaluator
+
+    r = ride_limited_speed(vehicle, "E", xtol=1e-6)
+    assert r.status == "found"
+    T, settle = 100.0, 5.0
+    m = time_domain_evaluator(None, duration=T, settle=settle, model="linear", seed=5)(
+        vehicle, "E", r.speed
+    )
+    f, S = output_psd(vehicle, "E", r.speed, "acc_driver", n_points=2000)
+    s = 2j * np.pi * f
+    Sy = np.abs(14.5 * s * (s + 44) / ((s + 63) * (s * s + 24 * s + 750))) ** 2 * S * FT_PER_M**2
+    sig = math.sqrt(np.trapezoid(Sy * Sy, f) / (T - settle)) / np.trapezoid(Sy, f)
+    assert abs(m["absorbed_power_driver"] / 6.0 - 1) < 4 * sig + 0.005
+
+
+def test_damper_optimum_is_a_minimum_and_respects_the_stroke_limit(vehicle):
+    from tracksusp.ride import spectral_ride_metrics
+    from tracksusp.study import optimise_damping
+    from tracksusp.vehicle import with_damper
+
+    def ap(mu):
+        return spectral_ride_metrics(with_damper(vehicle, mu), "D", 8.0, n_points=600)
+
+    free = optimise_damping(vehicle, "D", 8.0, stroke_limit=2.0)
+    assert free.success and not free.constraint_active
+    for f in (0.95, 1.05):
+        assert ap(free.damping * f)["absorbed_power_driver"] > free.objective
+    tight = optimise_damping(vehicle, "D", 8.0, stroke_limit=0.6)
+    assert tight.success and tight.constraint_active
+    assert tight.stroke_use == pytest.approx(0.6, rel=1e-6)
+    assert tight.damping > free.damping and tight.objective > free.objective
+    # softer than the optimum violates the limit
+    assert ap(0.98 * tight.damping)["stroke_use"] > 0.6
+
+
+def test_study_figures_draw_from_results(vehicle):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    from tracksusp.plots.study import plot_paper_figure, plot_ride_speed, plot_sweep
+    from tracksusp.study import paper_figure, ride_speed_table
+
+    fig = plot_paper_figure(paper_figure(vehicle, 16, model="linear", values=[0.05]))
+    assert isinstance(fig, Figure) and len(fig.axes) == 2
+    table = ride_speed_table(vehicle, ["C", "D"], ["ap=6"])
+    assert isinstance(plot_ride_speed(table), Figure)
+    df = sweep(
+        vehicle, {"stiffness_scale": [0.5, 1.0]}, speeds=[5.0, 10.0], roads="C", executor="serial"
+    )
+    assert len(plot_sweep(df, "speed", "aw_driver", "stiffness_scale").axes[0].lines) == 2
