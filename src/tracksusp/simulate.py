@@ -85,6 +85,21 @@ def _road_profile(road):
     return road
 
 
+def _road_name(road) -> str:
+    """A short human name for a road (for titles and tables)."""
+    name = type(road).__name__
+    if name == "SineRoad":
+        return f"sine road h = {road.h:g} m, a = {road.wavelength:g} m"
+    if name == "Iso8608Road":
+        cls = road.road_class or f"G_d(n0) = {road.gd:.3g} m³"
+        return f"ISO 8608 class {cls}, {road.length:g} m, seed {road.seed_used}"
+    if name == "Flat":
+        return "flat road"
+    if name == "TwoTrackRoad":
+        return f"two tracks ({_road_name(road.left)} | {_road_name(road.right)})"
+    return name
+
+
 def _default_start(road, geo: HullGeometry, xs: np.ndarray) -> float:
     lo = road.domain[0]
     x_min = float(np.min(xs[geo.station]))
@@ -796,7 +811,8 @@ def simulate(
         "speed_kmh": V * 3.6,
         "duration": N * dt,
         "dt": dt,
-        "road": repr(road_),
+        "road": _road_name(road_),
+        "road_repr": repr(road_),
         "road_start": x0,
         "dofs": dofs,
         "wheels": wheels,
