@@ -238,8 +238,9 @@ def sweep(
         Extra keyword arguments for ``simulate``.
     executor, workers, client, chunksize
         ``"serial"``, ``"process"`` (``workers``, default all cores) or ``"dask"`` (``client``:
-        a ``dask.distributed.Client`` or a scheduler address); default: a process pool when
-        there are several cores and cases, Dask when a client is given.
+        a ``dask.distributed.Client`` or a scheduler address); default: Dask when a client is
+        given, serial for frequency-domain sweeps (about 1 ms a case) unless ``workers`` is
+        given, else a process pool on every core.
     progress : bool or "auto"
         tqdm bar (auto: on a terminal only).
     out, resume
@@ -268,6 +269,8 @@ def sweep(
         seed_by=seed_by,
         sim_options=sim_options,
     )
+    if executor is None and client is None and workers is None and domain == "frequency":
+        executor = "serial"  # ~1 ms a case: a pool only adds start-up (benchmarks/RESULTS.md)
     df = run_cases(
         functools.partial(evaluate_case, ctx),
         cases,
