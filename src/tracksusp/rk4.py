@@ -19,7 +19,7 @@ import threading
 import casadi as ca
 import numpy as np
 
-from tracksusp.jit import CompiledSet, compile_functions
+from tracksusp.jit import CompiledSet, compile_functions, jit_enabled
 from tracksusp.plant import NonlinearPlant
 
 __all__ = ["BlockIntegrator", "block_integrator", "hermite", "DEFAULT_BLOCK"]
@@ -82,7 +82,7 @@ def _step_function(plant: NonlinearPlant) -> ca.Function:
 
 
 def _compiled(plant: NonlinearPlant, n_step: int, n_out: int) -> CompiledSet:
-    key = (plant.structure, int(plant.p.size), n_step, n_out)
+    key = (plant.structure, int(plant.p.size), n_step, n_out, jit_enabled())
     with _LOCK:
         hit = _CACHE.get(key)
     if hit is not None:
