@@ -81,15 +81,25 @@ def _compiler() -> str | None:
     return None
 
 
-def compile_functions(functions: list[ca.Function], name: str = "tracksusp") -> CompiledSet:
+def compile_functions(
+    functions, name: str = "tracksusp", key: str | None = None, names=None
+) -> CompiledSet:
     """Compile ``functions`` into one shared library (cached) and load them.
 
     Parameters
     ----------
-    functions : list of casadi.Function
-        Functions with distinct names.
+    functions : list of casadi.Function, or a callable returning one
+        Functions with distinct names. A callable is only called when the functions are
+        needed (no cached library for ``key``, or the VM fallback).
     name : str
         Prefix of the library file name.
+    key : str, optional
+        A caller's key that determines the generated code (e.g. a hash of the model structure
+        and of the sources that build it). With a key, a library already in the cache is
+        loaded without generating code at all (milliseconds instead of ~0.1 s); without one,
+        the key is the SHA-256 of the generated code.
+    names : sequence of str, optional
+        The function names (required with ``key`` to load without building).
 
     Returns
     -------
@@ -97,25 +107,46 @@ def compile_functions(functions: list[ca.Function], name: str = "tracksusp") -> 
         Compiled functions by name, or the originals (``compiled=False``) if compilation is
         disabled or fails.
     """
-    originals = {f.name(): f for f in functions}
+    build = functions if callable(functions) else (lambda: functions)
     if not jit_enabled():
-        return CompiledSet(originals, False, 0.0, None, "TRACKSUSP_JIT=0")
+        return _fallback(build, "TRACKSUSP_JIT=0")
     cc = _compiler()
     if cc is None:
-        return CompiledSet(originals, False, 0.0, None, "no C compiler found")
+        return _fallback(build, "no C compiler found")
     t0 = time.perf_counter()
+    if key is not None and names:
+        full = hashlib.sha256(
+            "\n".join([ca.__version__, cc, " ".join(CFLAGS), key]).encode()
+        ).hexdigest()[:20]
+        lib = cache_dir() / f"{name}_k{full}.so"
+        with _LOCK:
+            if full in _MEMO:
+                return _MEMO[full]
+            if lib.exists():
+                try:
+                    loaded = {n: ca.external(n, str(lib)) for n in names}
+                    result = CompiledSet(loaded, True, 0.0, str(lib))
+                    _MEMO[full] = result
+                    return result
+                except RuntimeError:
+                    pass  # unreadable library: rebuild it below
+    functions = build()
+    originals = {f.name(): f for f in functions}
     gen = ca.CodeGenerator(f"{name}.c", {"with_header": False, "casadi_real": "double"})
     for f in functions:
         gen.add(f)
     code = gen.dump()
-    key = hashlib.sha256(
-        "\n".join([ca.__version__, cc, " ".join(CFLAGS), code]).encode()
-    ).hexdigest()[:20]
+    if key is not None and names:
+        memo_key = full
+    else:
+        memo_key = hashlib.sha256(
+            "\n".join([ca.__version__, cc, " ".join(CFLAGS), code]).encode()
+        ).hexdigest()[:20]
+        lib = cache_dir() / f"{name}_{memo_key}.so"
     with _LOCK:
-        if key in _MEMO:
-            return _MEMO[key]
+        if memo_key in _MEMO:
+            return _MEMO[memo_key]
         folder = cache_dir()
-        lib = folder / f"{name}_{key}.so"
         built_here = False
         try:
             if not lib.exists():
@@ -140,5 +171,10 @@ def compile_functions(functions: list[ca.Function], name: str = "tracksusp") -> 
             return CompiledSet(originals, False, 0.0, None, f"{type(exc).__name__}: {exc}")
         elapsed = time.perf_counter() - t0 if built_here else 0.0
         result = CompiledSet(loaded, True, elapsed, str(lib))
-        _MEMO[key] = result
+        _MEMO[memo_key] = result
         return result
+
+
+def _fallback(build, reason: str) -> CompiledSet:
+    functions = build()
+    return CompiledSet({f.name(): f for f in functions}, False, 0.0, None, reason)

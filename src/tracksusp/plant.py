@@ -179,7 +179,9 @@ class NonlinearPlant:
         State at static equilibrium (velocities 0, actuator forces 0).
     structure : tuple
         Hashable description of everything that shapes the CasADi expressions (not the
-        numbers): equal structures share compiled code.
+        numbers): equal structures share compiled code. Every branch of the expression
+        builder must depend only on what is listed here (:mod:`tracksusp.rk4` keys the
+        compiled-library cache on it and on the source files).
     """
 
     def __init__(self, vehicle, dofs, wheels, actuator, geometry, bump_stops, lift_off, stop):
@@ -230,6 +232,7 @@ class NonlinearPlant:
             self.lift_off,
             tuple(None if t is None else t.n for t in self._springs),
             tuple(None if t is None else t.n for t in self._damper_tables),
+            tuple(d is not None for d in self._dampers),
             self.actuated,
             self.has_lag,
             len(vehicle.crew),

@@ -14,7 +14,9 @@ many samples in one call. Both are cached per plant structure and block length.
 
 from __future__ import annotations
 
+import hashlib
 import threading
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -29,6 +31,18 @@ DEFAULT_BLOCK = 2000
 
 _LOCK = threading.Lock()
 _CACHE: dict[tuple, CompiledSet] = {}
+
+
+def _sources_hash() -> str:
+    """Hash of the modules whose code shapes the generated C (part of the cache key)."""
+    here = Path(__file__).parent
+    h = hashlib.sha256()
+    for f in ("plant.py", "characteristics.py", "rk4.py", "geometry.py"):
+        h.update((here / f).read_bytes())
+    return h.hexdigest()
+
+
+_SOURCE_HASH = _sources_hash()
 
 
 def hermite(w0, wd0, w1, wd1, h: float, theta):
@@ -87,6 +101,17 @@ def _compiled(plant: NonlinearPlant, n_step: int, n_out: int) -> CompiledSet:
         hit = _CACHE.get(key)
     if hit is not None:
         return hit
+    names = [f"rk4_block_{n_step}", f"outputs_map_{n_out}", "outputs_one"]
+    code_key = hashlib.sha256((repr(key) + _SOURCE_HASH).encode()).hexdigest()
+    cs = compile_functions(
+        lambda: _functions(plant, n_step, n_out), name="tracksusp_plant", key=code_key, names=names
+    )
+    with _LOCK:
+        _CACHE[key] = cs
+    return cs
+
+
+def _functions(plant: NonlinearPlant, n_step: int, n_out: int) -> list[ca.Function]:
     step = _step_function(plant)
     nx, nc, nu, npar = plant.n_x, plant.n_corners, plant.n_u, plant.p.size
     acc = step.mapaccum("rk4_acc", n_step)
@@ -107,10 +132,7 @@ def _compiled(plant: NonlinearPlant, n_step: int, n_out: int) -> CompiledSet:
     omap = ca.Function(f"outputs_map_{n_out}", [Xo, W, WD, U, po], [Y])
     ins = plant.outputs.mx_in()
     one = ca.Function("outputs_one", ins, plant.outputs.call(ins))
-    cs = compile_functions([block, omap, one], name="tracksusp_plant")
-    with _LOCK:
-        _CACHE[key] = cs
-    return cs
+    return [block, omap, one]
 
 
 class BlockIntegrator:
