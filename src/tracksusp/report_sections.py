@@ -143,6 +143,7 @@ def paper_section(ctx: ReportContext) -> Section:
     s.text(
         f"With the design's average coefficient the pitch oscillation decays by δ = {d_now:.3g} per damped period."
     )
+    _paper_figures(ctx, s)
     ctx.metrics["paper"] = {
         "a": k.a,
         "b": k.b,
@@ -163,8 +164,177 @@ def paper_section(ctx: ReportContext) -> Section:
         },
         "decrement_to_mu": {str(d): analytic.damping_from_decrement(v, d) for d in deltas},
         "decrement_of_design": d_now,
+        **ctx.metrics.get("paper", {}),
     }
     return s
+
+
+def real_characteristics_vehicle(vehicle):
+    """The vehicle with "real" characteristics for the paper's Fig. 12.
+
+    A design with its own spring table is used as it is. Otherwise the quasi-linear spring
+    table of the bundled ``m113_real`` design (an assumption: the paper's Fig. 1 data are not
+    public) is applied, its forces scaled by C_i / 133 kN/m so the average rate is the design's.
+    The design's own (asymmetric) dampers are kept.
+    """
+    import dataclasses
+
+    from tracksusp.design import load_design
+
+    if all(st.spring_force is not None for st in vehicle.stations):
+        return vehicle, False
+    ref = load_design("m113_real")
+    table = ref.stations[0]
+    stations = tuple(
+        dataclasses.replace(
+            st,
+            spring_deflection=table.spring_deflection,
+            spring_force=tuple(f * st.stiffness / table.stiffness for f in table.spring_force),
+        )
+        for st in vehicle.stations
+    )
+    return dataclasses.replace(vehicle, stations=stations), True
+
+
+def _paper_figures(ctx: ReportContext, s: Section) -> None:
+    """Figs. 7, 10, 12 (analytic against simulation), 13–16 (parametric study), differences."""
+    import numpy as np
+
+    from tracksusp import paper_figures as pf
+    from tracksusp.frequency import road_response
+    from tracksusp.lti import pitch_model
+    from tracksusp.plots.study import plot_paper_figure
+    from tracksusp.plots.time import plot_characteristics_effect, plot_pitch_comparison
+    from tracksusp.study.paper import paper_figure
+
+    v = ctx.vehicle
+    m: dict = {}
+    ctx.progress("  Fig. 7 (free damped pitch)")
+    f7 = pf.free_decay_data(v)
+    s.figure(
+        "fig07_free_decay",
+        plot_pitch_comparison(f7),
+        "Paper Fig. 7: damped free pitch from φ0 = 3°: the paper's closed form against the "
+        "coupled linear model and the nonlinear simulation model.",
+    )
+    ctx.progress("  Fig. 10 (forced pitch)")
+    f10 = pf.forced_response_data(v)
+    s.figure(
+        "fig10_forced",
+        plot_pitch_comparison(f10),
+        f"Paper Fig. 10: forced pitch on the sine road (h = {f10.params['height']} m, a = "
+        f"{f10.params['wavelength']} m) at {f10.params['speed_kmh']:.0f} km/h from rest: the free "
+        "transient (ω_d) dies away and the forced oscillation at q = 2πV/a remains.",
+    )
+    ctx.progress("  Fig. 12 (real characteristics)")
+    real, borrowed = real_characteristics_vehicle(v)
+    f12 = pf.real_characteristics_data(real)
+    s.figure(
+        "fig12_real_characteristics",
+        plot_pitch_comparison(f12),
+        "Paper Fig. 12: simulation with the real characteristics (spline spring, asymmetric "
+        "damper, stops, lift-off) against the analytic solution"
+        + (
+            " — spring table borrowed from m113_real (assumption), scaled to this design's C."
+            if borrowed
+            else "."
+        ),
+    )
+    speeds_eff = (15.0, 20.0, 30.0, 45.0) if not ctx.quick else (20.0, 30.0)
+    effects = pf.real_characteristics_effect(real, speeds_kmh=speeds_eff)
+    s.figure(
+        "fig12_effects",
+        plot_characteristics_effect(effects),
+        "The Fig. 12 question in numbers: steady-state pitch amplitude of each model over the "
+        "paper's analytic amplitude, by speed, separating the spline spring and the asymmetric damper.",
+    )
+    rows = []
+    for e in effects:
+        for label, r in e.rows.items():
+            rows.append(
+                {
+                    "speed (km/h)": e.speed_kmh,
+                    "model": label,
+                    "amplitude / analytic": r["amplitude_ratio"],
+                    "phase shift (deg)": r["phase_shift_deg"],
+                    "mean pitch offset (deg)": r["mean_offset_deg"],
+                    "steady r.m.s. difference / analytic amp.": r["steady_rms_difference_rel"],
+                    "lift-off fraction": r["liftoff_fraction"],
+                }
+            )
+    s.table(
+        "fig12_effects",
+        pd.DataFrame(rows),
+        "How far the exact and nonlinear models move the "
+        "pitch response from the paper's analytic solution (sine road h = "
+        f"{pf.FIG_HEIGHT} m, a = {pf.FIG_WAVELENGTH} m).",
+        floatfmt="{:.3f}",
+    )
+    m["fig12_effects"] = [
+        {"speed_kmh": e.speed_kmh, "analytic_amplitude": e.analytic_amplitude, "rows": e.rows}
+        for e in effects
+    ]
+    # differences: paper approximations against the exact models
+    lam, h = pf.FIG_WAVELENGTH, pf.FIG_HEIGHT
+    diff = []
+    pm = pitch_model(v)
+    n = v.n_stations
+    for kmh in speeds_eff:
+        V = kmh / 3.6
+        q = 2 * np.pi * V / lam
+        paper_amp = analytic.forced_pitch_amplitude(v, V, lam, h)
+        H = pm(1j * q)[0]
+        W = 0.5 * h * np.exp(1j * 2 * np.pi * v.x / lam)
+        one_dof = abs(np.sum(H[:n] * W) + np.sum(H[n:] * 1j * q * W))
+        coupled = abs(road_response(v, V, lam, "pitch")) * h / 2
+        diff.append(
+            {
+                "speed (km/h)": kmh,
+                "paper √(M²+N²) (deg)": np.degrees(paper_amp),
+                "1-DOF pitch, all forcing terms (deg)": np.degrees(one_dof),
+                "coupled bounce–pitch (deg)": np.degrees(coupled),
+                "paper error vs coupled (%)": 100 * (paper_amp / coupled - 1),
+            }
+        )
+    s.table(
+        "paper_vs_exact",
+        pd.DataFrame(diff),
+        "Where the paper's approximations differ from the "
+        "exact models: forced pitch amplitude on the sine road. The paper's E and D drop the "
+        "terms that vanish only for a layout symmetric about the CG, and its pitch equation "
+        "ignores the bounce coupling b.",
+        floatfmt="{:.3f}",
+    )
+    m["paper_vs_exact"] = diff
+    # Figs. 13-16: the parametric study
+    figs = {}
+    for fig in (13, 14, 15, 16):
+        ctx.progress(f"  Fig. {fig} (parametric study)")
+        data = paper_figure(v, fig)
+        s.figure(
+            f"fig{fig}_study",
+            plot_paper_figure(data),
+            f"Paper Fig. {fig}: effect of {data.label} — time histories of the nonlinear "
+            "simulation model (left) and steady-state amplitude against the parameter (right).",
+        )
+        figs[str(fig)] = {
+            "parameter": data.parameter,
+            "unit": data.unit,
+            "values": list(data.values),
+            "steady_pitch_amp": list(data.steady["pitch_amp"]),
+            "steady_frequency_hz": list(data.steady["frequency_hz"]),
+        }
+    case = data.case
+    s.text(
+        "Figs. 13–16 use the paper-like case of `tracksusp.study.paper.PAPER_CASE` "
+        f"({case}); the paper prints no numbers for its case. Findings checked by the tests: "
+        "softer springs give a smaller amplitude above the pitch resonance (not below it); "
+        "more damping lowers the resonant amplitude (but raises it in the isolation range); "
+        "the amplitude grows linearly with road height in the linear model; the response "
+        "oscillates at the excitation frequency V/a, which rises with speed."
+    )
+    m["parametric"] = figs
+    ctx.metrics["paper"] = m
 
 
 #: Limits used by the avoidance charts of the report.
