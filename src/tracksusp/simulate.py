@@ -18,7 +18,11 @@ Integration step (nonlinear): at most :data:`RIGID_STEP` = 1 ms for rigid wheels
 dynamics are the 2 Hz bounce and the bump-stop contact, |λ| ≈ 120 1/s: λh ≈ 0.12, far inside
 RK4's stability limit 2.8, and RK4's error (λh)⁴/120 is below 1e-6 per step for the hull modes)
 and :data:`UNSPRUNG_STEP` for unsprung wheels (wheel hop at 16 Hz, |λ| ≈ 250 1/s with the
-stops engaged). The output step ``dt`` is split into ``ceil(dt/step)`` RK4 steps. A step
+stops engaged). The dampers' stroke kink (μ1 ≠ μ2), lift-off and the stops make the
+right-hand side non-smooth, so RK4 is between first and fourth order there: on the benchmark's
+class C road at 54 km/h the pitch differs from a 0.0625 ms reference by 1.8e-4 (1 ms),
+9e-5 (0.5 ms), 1.5e-5 (0.25 ms) of its peak (``benchmarks/RESULTS.md``); pass ``step`` for
+more. The output step ``dt`` is split into ``ceil(dt/step)`` RK4 steps. A step
 larger than ``2.5/|λ|max`` (|λ|max from the linearisation with every bump stop engaged) is
 rejected with a :class:`~tracksusp.errors.DesignError`.
 
