@@ -37,7 +37,7 @@ def _sources_hash() -> str:
     """Hash of the modules whose code shapes the generated C (part of the cache key)."""
     here = Path(__file__).parent
     h = hashlib.sha256()
-    for f in ("plant.py", "characteristics.py", "rk4.py", "geometry.py"):
+    for f in ("plant.py", "characteristics.py", "rk4.py", "geometry.py", "jit.py"):
         h.update((here / f).read_bytes())
     return h.hexdigest()
 

@@ -738,7 +738,9 @@ def simulate(
         actuator force) and ``u_cmd[i]`` (limited command). The nonlinear model adds
         ``spring_force[i]``, ``damper_force[i]``, ``stop_force[i]``, ``contact[i]``,
         ``contact_total[i]`` and ``bump_stop[i]`` (+1 on the bump stop, −1 on the rebound
-        stop, 0 between); unsprung wheels add ``y[i]``, ``y_dot[i]``. ``meta`` records the
+        stop, 0 between); unsprung wheels add ``y[i]``, ``y_dot[i]``. (The element forces are
+        the spring/damper/stop laws at the current deflection; while a rigid wheel is off the
+        ground the force acting on the hull, ``force_total``, is 0.) ``meta`` records the
         model, road, speed, integration step, static equilibrium, wall time and controller
         statistics.
 
