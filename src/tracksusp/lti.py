@@ -40,7 +40,14 @@ from tracksusp.errors import DesignError, check_choice
 from tracksusp.geometry import HullGeometry, hull_geometry, point_row
 from tracksusp.vehicle import Vehicle
 
-__all__ = ["HullMatrices", "hull_matrices", "hull_model", "pitch_model", "actuated_stations"]
+__all__ = [
+    "HullMatrices",
+    "hull_matrices",
+    "hull_model",
+    "pitch_model",
+    "actuated_stations",
+    "dot_name",
+]
 
 
 @dataclass(frozen=True)
@@ -80,6 +87,12 @@ class HullMatrices:
     actuated: tuple[int, ...]
     Sp: np.ndarray
     Sw: np.ndarray
+
+    def state_matrix(self) -> np.ndarray:
+        """First-order state matrix ``[[0, I], [−M⁻¹K, −M⁻¹D]]`` for the state ``(p, ṗ)``."""
+        n = self.M.shape[0]
+        Minv = np.linalg.inv(self.M)
+        return np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ self.K, -Minv @ self.D]])
 
 
 def actuated_stations(vehicle: Vehicle, actuators) -> tuple[int, ...]:
@@ -176,7 +189,8 @@ def hull_matrices(
     return HullMatrices(geo, wheels, coords, M, D, K, Bw, Bwd, Bu, act, Sp, Sw)
 
 
-def _dot_name(coord: str) -> str:
+def dot_name(coord: str) -> str:
+    """Signal name of a coordinate's rate: ``z`` → ``z_dot``, ``yL[2]`` → ``yL_dot[2]``."""
     if "[" in coord:
         base, rest = coord.split("[", 1)
         return f"{base}_dot[{rest}"
@@ -221,7 +235,7 @@ def hull_model(
     nq = geo.n_dofs
     nc = geo.n_corners
     Minv = np.linalg.inv(hm.M)
-    A = np.block([[np.zeros((n_p, n_p)), np.eye(n_p)], [-Minv @ hm.K, -Minv @ hm.D]])
+    A = hm.state_matrix()
     # input columns: w, (wdot), u
     rigid = hm.wheels == "rigid"
     Bsec = [hm.Bw] + ([hm.Bwd] if rigid else []) + [hm.Bu]
@@ -232,7 +246,7 @@ def hull_model(
     if rigid:
         inputs += [f"wdot{s}" for s in geo.suffix]
     inputs += [f"u{geo.suffix[c]}" for c in hm.actuated]
-    states = list(hm.coords) + [_dot_name(c) for c in hm.coords]
+    states = list(hm.coords) + [dot_name(c) for c in hm.coords]
 
     rows_C, rows_D, outputs = [], [], []
 

@@ -83,8 +83,7 @@ def modes(vehicle: Vehicle, dofs=("bounce", "pitch"), wheels: str = "rigid") -> 
     """
     hm = hull_matrices(vehicle, dofs, wheels)
     n = hm.M.shape[0]
-    Minv = np.linalg.inv(hm.M)
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ hm.K, -Minv @ hm.D]])
+    A = hm.state_matrix()
     lam, vec = np.linalg.eig(A)
     out = []
     used = np.zeros(len(lam), bool)

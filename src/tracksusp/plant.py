@@ -59,7 +59,7 @@ from tracksusp.characteristics import (
 )
 from tracksusp.errors import DesignError, NumericalError, check_choice, check_positive
 from tracksusp.geometry import HullGeometry, hull_geometry
-from tracksusp.lti import hull_matrices
+from tracksusp.lti import dot_name, hull_matrices
 from tracksusp.vehicle import GRAVITY, Vehicle
 
 __all__ = [
@@ -214,7 +214,7 @@ class NonlinearPlant:
         self.coords = coords
         self.states = (
             coords
-            + tuple(_dot_name(c) for c in coords)
+            + tuple(dot_name(c) for c in coords)
             + tuple(f"f_act{geo.suffix[c]}" for c in self.actuated[: self.n_lag])
         )
         self.suffix = geo.suffix
@@ -367,7 +367,7 @@ class NonlinearPlant:
         for k, cname in enumerate(self.coords):
             put(cname, q[k] - q0[k])
         for k, cname in enumerate(self.coords):
-            put(_dot_name(cname), qd[k])
+            put(dot_name(cname), qd[k])
         for k, sym in enumerate(geo.coords):
             put(f"{sym}_acc", qdd_h[k])
         sfx = geo.suffix
@@ -579,20 +579,11 @@ class NonlinearPlant:
         hm = hull_matrices(
             dataclasses.replace(veh, stations=tuple(stations)), self.dofs, self.wheels
         )
-        n = hm.M.shape[0]
-        Minv = np.linalg.inv(hm.M)
-        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ hm.K, -Minv @ hm.D]])
+        A = hm.state_matrix()
         lam = float(np.max(np.abs(np.linalg.eigvals(A))))
         if self.has_lag:
             lam = max(lam, 1.0 / self.actuator.time_constant)
         return lam
-
-
-def _dot_name(coord: str) -> str:
-    if "[" in coord:
-        base, rest = coord.split("[", 1)
-        return f"{base}_dot[{rest}"
-    return f"{coord}_dot"
 
 
 def build_plant(
