@@ -12,6 +12,10 @@ term            output(s)                        Bryson scale (default "allowed"
 ``driver_acc``  ``acc_<driver>`` (m/s²)          1.0 m/s²; relative weight 0 by default
 ``stroke``      ``defl[i]``, every corner (m)    the smaller of jounce and rebound travel
 ``force``       ``u[i]``, every actuator (N)     the actuator force limit
+``contact``     ``contact[i]``, dynamic ground   the mean static station load per side
+                load per corner (N; unsprung     (a dynamic load that large lifts the
+                wheels only)                     wheel off); relative weight 0 by default
+                                                 (1 for the LQG)
 =============== ================================ =====================================
 
 Bryson's rule: the weight of a term is ``relative / allowed²`` (``W_ii = ρ_i / y_max,i²``,
@@ -29,6 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from tracksusp.errors import DesignError, check_nonnegative, check_positive
+from tracksusp.vehicle import GRAVITY
 
 __all__ = ["CostWeights", "TERMS", "default_allowed", "cost_outputs", "cost_matrices"]
 
@@ -39,6 +44,7 @@ TERMS = {
     "driver_acc": "m/s²",
     "stroke": "m",
     "force": "N",
+    "contact": "N",
 }
 
 #: Default relative weights (Bryson multipliers ρ).
@@ -48,6 +54,7 @@ DEFAULT_RELATIVE = {
     "driver_acc": 0.0,
     "stroke": 1.0,
     "force": 1.0,
+    "contact": 0.0,
 }
 
 
@@ -104,6 +111,7 @@ def default_allowed(vehicle, actuator) -> dict:
         "driver_acc": acc,
         "stroke": float(travel),
         "force": float(actuator.force_limit),
+        "contact": float(vehicle.sprung_mass * GRAVITY / (2 * vehicle.n_stations)),
     }
 
 
@@ -134,14 +142,9 @@ def cost_outputs(model, weights: CostWeights) -> tuple[list[str], np.ndarray, np
     driver = model.vehicle.driver.name
     if f"acc_{driver}" in model.hull.output_labels:
         add("driver_acc", [f"acc_{driver}"])
-    add(
-        "stroke",
-        [
-            o
-            for o in model.hull.output_labels
-            if o.startswith("defl[") or o.startswith("deflL[") or o.startswith("deflR[")
-        ],
-    )
+    labels = model.hull.output_labels
+    add("stroke", [o for o in labels if o.split("[")[0] in ("defl", "deflL", "deflR")])
+    add("contact", [o for o in labels if o.split("[")[0] in ("contact", "contactL", "contactR")])
     r = rel["force"] / allowed["force"] ** 2
     if r <= 0.0:
         raise DesignError("weights.force", rel["force"], "a positive weight (R must be > 0)")
@@ -165,7 +168,8 @@ class CostMatrices:
 
     @property
     def Q(self) -> np.ndarray:
-        return self.C.T @ self.W @ self.C
+        Q = self.C.T @ self.W @ self.C
+        return 0.5 * (Q + Q.T)
 
     @property
     def N(self) -> np.ndarray:
@@ -173,7 +177,8 @@ class CostMatrices:
 
     @property
     def Rt(self) -> np.ndarray:
-        return self.D.T @ self.W @ self.D + self.R
+        R = self.D.T @ self.W @ self.D + self.R
+        return 0.5 * (R + R.T)
 
 
 def cost_matrices(model, weights: CostWeights | None = None) -> CostMatrices:

@@ -37,9 +37,10 @@ class LTITrajectory:
         Times (s) of the fine grid.
     signals : dict of str to ndarray
         ``z``, ``phi``, ``z_dot``, ``phi_dot``, ``z_acc``, ``phi_acc``, ``acc_<crew>``,
-        ``defl[i]``, ``defl_dot[i]``, ``w[i]``, ``wdot[i]`` (every corner), ``u[i]`` (force
-        command, N) and ``f[i]`` (delivered actuator force per side, N) for every actuated
-        corner, and ``pitch`` / ``bounce`` aliases of ``phi`` / ``z``. Each shape (n,).
+        ``defl[i]``, ``defl_dot[i]``, ``w[i]``, ``wdot[i]`` (every corner), ``u[i]`` (delivered
+        actuator force per side, N) and ``u_cmd[i]`` (limited command, N) for every actuated
+        corner (the names of :func:`tracksusp.simulate`), and ``pitch`` / ``bounce`` aliases of
+        ``phi`` / ``z``. Each shape (n,).
     controller : str
     speed : float
     stats : dict
@@ -226,8 +227,8 @@ def simulate_lti(
         signals[f"w[{c + 1}]"] = W[:, c]
         signals[f"wdot[{c + 1}]"] = Wd[:, c]
     for j, st in enumerate(stations):
-        signals[f"u[{st}]"] = cmd[:, j]
-        signals[f"f[{st}]"] = states[:, n_h + j] if lagged else np.clip(cmd[:, j], -lim, lim)
+        signals[f"u_cmd[{st}]"] = cmd[:, j]
+        signals[f"u[{st}]"] = states[:, n_h + j] if lagged else np.clip(cmd[:, j], -lim, lim)
     return LTITrajectory(
         t=t,
         signals=signals,

@@ -58,8 +58,8 @@ class MPC(Controller):
     solver_options : dict, optional
         Options passed to the solver.
     stroke : float or array_like, optional
-        Soft stroke limit per station (m); default each station's ``min(jounce, rebound)``
-        travel.
+        Soft stroke limit per station (m), the same in compression and extension; default
+        each station's jounce travel in compression and rebound travel in extension.
     dofs, wheels
         The design model.
     name : str
@@ -99,12 +99,17 @@ class MPC(Controller):
         self.cost = cost_matrices(self.model, self.weights)
         m = self.model
         self.K, self.P = dlqr_gain(m.Phi, m.Gamma, self.cost.Q, self.cost.Rt, self.cost.N)
+        corner_station = _corner_station(m)
         if stroke is None:
-            st = m.stroke
+            jounce = np.array([st.jounce_travel for st in m.vehicle.stations])
+            rebound = np.array([st.rebound_travel for st in m.vehicle.stations])
+            st = np.vstack([jounce[corner_station], rebound[corner_station]])
         else:
-            st = np.broadcast_to(np.asarray(stroke, dtype=float), (m.vehicle.n_stations,))
-            st = st[_corner_station(m)]
-        self.stroke = np.asarray(st, dtype=float)
+            one = np.broadcast_to(np.asarray(stroke, dtype=float), (m.vehicle.n_stations,))
+            if np.any(~(one > 0)):
+                raise DesignError("stroke", stroke, "positive stroke limits (m)")
+            st = np.vstack([one[corner_station], one[corner_station]])
+        self.stroke = st
         self.layout = build_layout(m, self.cost, self.P, self.horizon, SOLVERS[solver], self.stroke)
         self.qp = make_solver(self.layout, solver, solver_options)
         self._terms: dict = {}

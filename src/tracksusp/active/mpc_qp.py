@@ -205,15 +205,20 @@ def build_layout(
     N : int
         Horizon in samples.
     kind : {"sparse", "condensed"}
-    stroke : ndarray, shape (n_w,), optional
-        Stroke limit per corner (m); default the model's travel. ``inf`` drops a corner's
-        stroke constraint (its rows stay, with infinite bounds).
+    stroke : ndarray, shape (n_w,) or (2, n_w), optional
+        Stroke limit per corner (m), the same both ways, or ``(jounce, rebound)`` rows
+        (compression and extension allowed from static); default the model's
+        ``min(jounce, rebound)`` both ways. ``inf`` drops a limit (its row stays, unbounded).
     """
     n_x, n_u = model.n_x, model.n_u
     Phi, Gam = model.Phi, model.Gamma
     umax = model.actuator.force_limit
     stroke = model.stroke if stroke is None else np.asarray(stroke, float)
-    smax = np.where(np.isfinite(stroke), stroke, 1e8)
+    if stroke.ndim == 1:
+        stroke = np.vstack([stroke, stroke])
+    s_lo = np.where(np.isfinite(stroke[0]), stroke[0], 1e8)  # compression (defl < 0)
+    s_up = np.where(np.isfinite(stroke[1]), stroke[1], 1e8)  # extension (defl > 0)
+    smax = np.minimum(s_lo, s_up)
     Cd, _, _ = _defl_rows(model)
     n_s = Cd.shape[0]
     rho1, rho2 = slack_penalty(cm, model)
@@ -254,12 +259,12 @@ def build_layout(
             A[r : r + n_s, a + n_x : a + n_x + n_u] = CdGam
             A[r : r + n_s, a + n_x + n_u : a + n_x + nv] = -np.eye(n_s)
             lba.append(np.full(n_s, -np.inf))
-            uba.append(smax.copy())
+            uba.append(s_up.copy())
             r += n_s
             A[r : r + n_s, a : a + n_x] = CdPhi
             A[r : r + n_s, a + n_x : a + n_x + n_u] = CdGam
             A[r : r + n_s, a + n_x + n_u : a + n_x + nv] = np.eye(n_s)
-            lba.append(-smax.copy())
+            lba.append(-s_lo.copy())
             uba.append(np.full(n_s, np.inf))
             r += n_s
         lbx = np.full(n_z, -np.inf)
@@ -335,9 +340,8 @@ def build_layout(
     ones = np.kron(np.ones((N, 1)), np.eye(n_s))
     A = np.vstack([np.hstack([Du, -ones]), np.hstack([Du, ones])])
     Ax = np.vstack([Dx, Dx])
-    smaxN = np.tile(smax, N)
-    lba = np.concatenate([np.full(N * n_s, -np.inf), -smaxN])
-    uba = np.concatenate([smaxN, np.full(N * n_s, np.inf)])
+    lba = np.concatenate([np.full(N * n_s, -np.inf), -np.tile(s_lo, N)])
+    uba = np.concatenate([np.tile(s_up, N), np.full(N * n_s, np.inf)])
     lbx = np.concatenate([np.full(nU, -umax), np.zeros(n_s)])
     ubx = np.concatenate([np.full(nU, umax), np.full(n_s, np.inf)])
     u_index = np.arange(nU).reshape(N, n_u)

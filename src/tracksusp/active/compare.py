@@ -1,0 +1,470 @@
+"""What active suspension buys: passive, skyhook, LQR, LQG and MPC on the same roads and metrics.
+
+:func:`compare` drives the design's vehicle with each controller over each road at each speed
+through :func:`tracksusp.simulate` (the nonlinear plant by default: spring tables, asymmetric
+dampers, stops, lift-off, exact geometry, unsprung wheels when the design has them, while the
+controllers are designed on the LTI model) and summarises every run with
+:func:`tracksusp.ride.ride_metrics`. One row per road, speed and controller.
+
+Default roads (:func:`default_cases`), from the design's ``[roads]`` where it has them:
+
+* the sine road at the pitch resonance speed (``f_pitch·λ`` of the coupled model),
+* ISO 8608 class C and class D at two speeds each,
+* the half-round obstacle at its first speed.
+
+Columns (SI; see :data:`COLUMNS`): ``road``, ``speed`` (m/s), ``speed_kmh``, ``controller``,
+``pitch_acc_rms`` (rad/s²), ``driver_acc_rms`` (m/s²), ``aw_driver`` (ISO 2631-1 Wk, m/s²),
+``absorbed_power`` (W, driver), ``bounce_acc_rms`` (m/s²), ``pitch_peak`` (rad),
+``stroke_use`` (largest deflection over the travel to the stop), ``bumpstop_count``,
+``force_rms`` and ``force_peak`` (N, per actuator, 0 passive), ``power_mean`` (W, mean
+mechanical power the actuators deliver, both sides; negative for dampers), ``power_abs_mean``
+(W, mean of its magnitude), ``saturated_fraction`` (fraction of the time an actuator
+command is at the force limit), ``liftoff_fraction`` (station-time with a wheel off the
+ground), ``fallbacks`` (MPC steps that fell back to the LQR), and the reductions against the
+passive vehicle on the same road and speed, ``pitch_acc_reduction`` and
+``absorbed_power_reduction`` (``1 − value/passive``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy import signal as _signal
+
+from tracksusp.active.base import Controller, Passive
+from tracksusp.active.spec import controllers_for, default_wheels
+from tracksusp.errors import DesignError, NumericalError, check_positive
+from tracksusp.vehicle import Vehicle
+
+__all__ = [
+    "COLUMNS",
+    "RoadSpec",
+    "ComparisonRun",
+    "default_cases",
+    "run_comparison",
+    "comparison_table",
+    "compare",
+    "pitch_acc_psd",
+]
+
+#: Columns of the comparison table, in order.
+COLUMNS = (
+    "road",
+    "speed",
+    "speed_kmh",
+    "controller",
+    "pitch_acc_rms",
+    "driver_acc_rms",
+    "aw_driver",
+    "absorbed_power",
+    "bounce_acc_rms",
+    "pitch_peak",
+    "stroke_use",
+    "bumpstop_count",
+    "force_rms",
+    "force_peak",
+    "power_mean",
+    "power_abs_mean",
+    "saturated_fraction",
+    "liftoff_fraction",
+    "fallbacks",
+    "pitch_acc_reduction",
+    "absorbed_power_reduction",
+)
+
+#: Signals kept from each run for figures (time histories, PSDs).
+KEPT_SIGNALS = ("phi", "phi_acc", "z_acc", "acc_driver")
+
+
+@dataclass(frozen=True)
+class RoadSpec:
+    """One road of the comparison: a name, a profile and the speeds to drive it at (m/s)."""
+
+    name: str
+    road: object
+    speeds: tuple[float, ...]
+    kind: str = "random"  # "sine", "random" or "obstacle"
+    end: float = math.inf  # road position (m) past which nothing happens (obstacles)
+
+
+@dataclass
+class ComparisonRun:
+    """One simulated drive: its identification, metrics and a few kept signals."""
+
+    road: str
+    speed: float
+    controller: str
+    metrics: dict
+    t: np.ndarray = field(repr=False)
+    signals: dict = field(repr=False)
+    stats: dict = field(default_factory=dict, repr=False)
+    settle: float = 0.0
+
+
+def _kind(road) -> str:
+    name = type(road).__name__
+    if name == "SineRoad":
+        return "sine"
+    if name in ("Iso8608Road", "MeasuredProfile", "TwoTrackRoad"):
+        return "random"
+    return "obstacle"
+
+
+def _end(road) -> float:
+    sup = getattr(road, "support", None)
+    if sup is not None:
+        return float(sup[1])
+    pos = getattr(road, "position", None)
+    return float(pos) + 1.0 if pos is not None else math.inf
+
+
+def pitch_resonance_speed(vehicle: Vehicle, wavelength: float, wheels: str = "rigid") -> float:
+    """Speed (m/s) at which a sine road of ``wavelength`` (m) excites the pitch mode."""
+    from tracksusp.bands import resonance_speeds
+
+    for r in resonance_speeds(vehicle, wavelength, model=wheels):
+        if r.mode == "pitch":
+            return float(r.speed)
+    raise NumericalError("no pitch mode found")
+
+
+def default_cases(vehicle: Vehicle, wheels: str = "rigid") -> list[RoadSpec]:
+    """The comparison's default roads (see the module docstring).
+
+    Uses the design's ``[roads]`` cases: its first sine road (at the pitch resonance speed),
+    its ISO 8608 class C and D roads (at their speeds, the first two), its first obstacle
+    (at its first speed). Missing cases take the M113 design's: sine h = 0.1 m, a = 8 m;
+    class C at 20 and 40 km/h; class D at 15 and 30 km/h; a half-round of radius 0.15 m at
+    10 km/h.
+    """
+    from tracksusp.road import HalfRound, Iso8608Road, SineRoad
+
+    cases = dict(vehicle.extras.get("roads") or {}) if vehicle.extras else {}
+    sine = obstacle = None
+    by_class: dict[str, object] = {}
+    for case in cases.values():
+        road = case.road
+        k = _kind(road)
+        if k == "sine" and sine is None:
+            sine = case
+        elif k == "obstacle" and obstacle is None and case.speeds:
+            obstacle = case
+        elif type(road).__name__ == "Iso8608Road" and road.road_class in ("C", "D"):
+            by_class.setdefault(road.road_class, case)
+    out = []
+    if sine is not None:
+        road, name = sine.road, sine.name
+    else:
+        road, name = SineRoad(0.1, 8.0), "sine_8m"
+    v_res = pitch_resonance_speed(vehicle, road.wavelength, wheels)
+    out.append(RoadSpec(f"{name}@pitch_resonance", road, (v_res,), "sine"))
+    defaults = {"C": (1, (20 / 3.6, 40 / 3.6)), "D": (2, (15 / 3.6, 30 / 3.6))}
+    for cls, (seed, speeds) in defaults.items():
+        case = by_class.get(cls)
+        if case is not None and case.speeds:
+            out.append(RoadSpec(case.name, case.road, tuple(case.speeds[:2]), "random"))
+        else:
+            out.append(
+                RoadSpec(f"class_{cls.lower()}", Iso8608Road(cls, 1500.0, seed=seed), speeds)
+            )
+    if obstacle is not None:
+        road = obstacle.road
+        out.append(RoadSpec(obstacle.name, road, (obstacle.speeds[0],), "obstacle", _end(road)))
+    else:
+        road = HalfRound(0.15, 10.0, wheel_radius=0.305)
+        out.append(RoadSpec("bump", road, (10 / 3.6,), "obstacle", _end(road)))
+    return out
+
+
+def _as_cases(roads, speeds, vehicle, wheels) -> list[RoadSpec]:
+    if roads is None:
+        cases = default_cases(vehicle, wheels)
+        if speeds is not None:
+            sp = _speeds(speeds)
+            cases = [RoadSpec(c.name, c.road, sp, c.kind, c.end) for c in cases]
+        return cases
+    from tracksusp.road import Profile, TwoTrackRoad
+
+    if isinstance(roads, dict):
+        items = list(roads.items())
+    elif isinstance(roads, (list, tuple)):
+        items = [(None, r) for r in roads]
+    else:
+        items = [(None, roads)]
+    design_cases = dict(vehicle.extras.get("roads") or {}) if vehicle.extras else {}
+    out = []
+    for j, (name, r) in enumerate(items):
+        if isinstance(r, RoadSpec):
+            out.append(r)
+            continue
+        if isinstance(r, str):
+            if r not in design_cases:
+                raise DesignError(
+                    "roads", r, "a road case of the design (" + ", ".join(design_cases) + ")"
+                )
+            name, r = r, design_cases[r]
+        own = tuple(getattr(r, "speeds", ()) or ())
+        prof = getattr(r, "road", r)
+        if not isinstance(prof, Profile | TwoTrackRoad):
+            raise DesignError(f"roads[{j}]", r, "a road Profile, a RoadCase or a case name")
+        name = name or getattr(r, "name", None) or f"{type(prof).__name__.lower()}_{j}"
+        sp = _speeds(speeds) if speeds is not None else own
+        if not sp:
+            raise DesignError("speeds", None, f"speeds (m/s) for road {name!r}")
+        out.append(RoadSpec(name, prof, sp, _kind(prof), _end(prof)))
+    return out
+
+
+def _speeds(speeds) -> tuple[float, ...]:
+    arr = np.atleast_1d(np.asarray(speeds, dtype=float))
+    if arr.size == 0 or not np.all(np.isfinite(arr)) or np.any(arr <= 0):
+        raise DesignError("speeds", speeds, "positive speeds (m/s)")
+    return tuple(float(s) for s in arr)
+
+
+def _duration(case: RoadSpec, speed: float, duration, quick: bool, vehicle: Vehicle) -> float:
+    if duration is not None:
+        return check_positive("duration", duration, "s")
+    if case.kind == "obstacle" and math.isfinite(case.end):
+        span = case.end + float(np.max(vehicle.x) - np.min(vehicle.x))
+        return float(np.ceil((span / speed + (3.0 if quick else 5.0)) / 0.02) * 0.02)
+    return 8.0 if quick else 25.0
+
+
+def _settle(case: RoadSpec, settle) -> float:
+    if settle is not None:
+        return float(settle)
+    return 4.0 if case.kind == "sine" else 0.0 if case.kind == "obstacle" else 2.0
+
+
+def run_comparison(
+    design_or_vehicle=None,
+    roads=None,
+    speeds=None,
+    controllers=None,
+    *,
+    model: str = "nonlinear",
+    wheels: str | None = None,
+    duration: float | None = None,
+    settle: float | None = None,
+    quick: bool = False,
+    dt: float = 2.0e-3,
+    progress=None,
+) -> list[ComparisonRun]:
+    """Simulate every road × speed × controller (see :func:`compare`); returns the runs."""
+    from tracksusp.ride import ride_metrics
+    from tracksusp.simulate import simulate
+
+    vehicle = _vehicle(design_or_vehicle)
+    wheels = wheels or default_wheels(vehicle)
+    ctrls = _controllers(vehicle, controllers)
+    cases = _as_cases(roads, speeds, vehicle, wheels)
+    runs = []
+    for case in cases:
+        for v in case.speeds:
+            T = _duration(case, v, duration, quick, vehicle)
+            s = min(_settle(case, settle), 0.5 * T)
+            for cname, c in ctrls.items():
+                traj = simulate(
+                    vehicle,
+                    case.road,
+                    v,
+                    T,
+                    model=model,
+                    controller=c,
+                    wheels=wheels,
+                    dt=dt,
+                )
+                met = ride_metrics(traj, vehicle, settle=s)
+                stats = dict(traj.meta.get("controller_stats") or {})
+                stats["saturated_fraction"] = _saturated_fraction(traj, c)
+                kept = {n: np.asarray(traj[n]) for n in KEPT_SIGNALS if n in traj}
+                runs.append(ComparisonRun(case.name, v, cname, met, traj.t, kept, stats, s))
+                if progress is not None:
+                    progress(case.name, v, cname)
+    return runs
+
+
+def _saturated_fraction(traj, controller) -> float:
+    """Fraction of the time any actuator command is at the force limit."""
+    act = getattr(controller, "actuator", None)
+    names = [n for n in traj.signals if n.startswith("u_cmd")]
+    if act is None or not names:
+        return 0.0
+    u = np.abs(np.stack([traj[n] for n in names]))
+    return float(np.mean(np.any(u >= act.force_limit * (1 - 1e-6), axis=0)))
+
+
+def _vehicle(design_or_vehicle) -> Vehicle:
+    if design_or_vehicle is None:
+        from tracksusp.design import m113
+
+        return m113()
+    if isinstance(design_or_vehicle, Vehicle):
+        return design_or_vehicle
+    if isinstance(design_or_vehicle, str | Path):
+        from tracksusp.design import load_design
+
+        return load_design(design_or_vehicle)
+    raise DesignError("design_or_vehicle", design_or_vehicle, "a Vehicle or a design file/name")
+
+
+def _controllers(vehicle: Vehicle, controllers) -> dict[str, Controller]:
+    if controllers is None:
+        out = controllers_for(vehicle)
+    elif isinstance(controllers, dict):
+        out = {}
+        for k, c in controllers.items():
+            if c is None:
+                c = Passive()
+            if not isinstance(c, Controller):
+                raise DesignError(f"controllers[{k!r}]", c, "a Controller or None")
+            out[str(k)] = c
+    else:
+        items = [controllers] if isinstance(controllers, str | Controller) else list(controllers)
+        names = [c for c in items if isinstance(c, str)]
+        built = controllers_for(vehicle, names) if names else {}
+        out = {}
+        for c in items:
+            if isinstance(c, str):
+                out[c] = built[c]
+            elif isinstance(c, Controller):
+                out[c.name] = c
+            else:
+                raise DesignError("controllers", c, "controller names or Controller objects")
+    if "passive" not in out:
+        out = {"passive": Passive(), **out}
+    return out
+
+
+def comparison_table(runs: list[ComparisonRun]) -> pd.DataFrame:
+    """The comparison table (see :data:`COLUMNS`) of :func:`run_comparison`'s runs."""
+    rows = []
+    for r in runs:
+        m = r.metrics
+        rows.append(
+            {
+                "road": r.road,
+                "speed": r.speed,
+                "speed_kmh": 3.6 * r.speed,
+                "controller": r.controller,
+                "pitch_acc_rms": m.get("pitch_acc_rms", math.nan),
+                "driver_acc_rms": m.get("acc_driver_rms", math.nan),
+                "aw_driver": m.get("aw_driver", math.nan),
+                "absorbed_power": m.get("absorbed_power_driver", math.nan),
+                "bounce_acc_rms": m.get("bounce_acc_rms", math.nan),
+                "pitch_peak": m.get("pitch_peak", math.nan),
+                "stroke_use": m.get("stroke_use", math.nan),
+                "bumpstop_count": m.get("bumpstop_count", 0.0),
+                "force_rms": m.get("actuator_force_rms", 0.0),
+                "force_peak": m.get("actuator_force_peak", 0.0),
+                "power_mean": m.get("actuator_power_mean", 0.0),
+                "power_abs_mean": m.get("actuator_power_abs_mean", 0.0),
+                "saturated_fraction": r.stats.get("saturated_fraction", 0.0),
+                "liftoff_fraction": m.get("liftoff_fraction", 0.0),
+                "fallbacks": int(r.stats.get("fallbacks", 0)),
+            }
+        )
+    df = pd.DataFrame(rows)
+    if df.empty:
+        return pd.DataFrame(columns=list(COLUMNS))
+    base = df[df["controller"] == "passive"].set_index(["road", "speed"])
+    for col, out in (
+        ("pitch_acc_rms", "pitch_acc_reduction"),
+        ("absorbed_power", "absorbed_power_reduction"),
+    ):
+        ref = [
+            base[col].get((rd, sp), math.nan)
+            for rd, sp in zip(df["road"], df["speed"], strict=True)
+        ]
+        df[out] = 1.0 - df[col] / np.asarray(ref, dtype=float)
+    return df[list(COLUMNS)]
+
+
+def compare(
+    design_or_vehicle=None,
+    roads=None,
+    speeds=None,
+    controllers=None,
+    *,
+    model: str = "nonlinear",
+    wheels: str | None = None,
+    duration: float | None = None,
+    settle: float | None = None,
+    quick: bool = False,
+    dt: float = 2.0e-3,
+) -> pd.DataFrame:
+    """Passive against semi-active and active controllers on the same roads and metrics.
+
+    Parameters
+    ----------
+    design_or_vehicle : Vehicle, str or path, optional
+        The design (default the bundled M113). Its ``[active]`` and ``[controllers]``
+        sections define the actuators and controllers (defaults:
+        :func:`~tracksusp.active.spec.default_actuator`,
+        :func:`~tracksusp.active.spec.default_controller_specs`).
+    roads : None, list or dict
+        Roads: profiles, :class:`~tracksusp.road.RoadCase` objects, names of the design's
+        road cases, or :class:`RoadSpec`; a dict maps names to roads. Default
+        :func:`default_cases`.
+    speeds : float or list of float, optional
+        Speeds (m/s) for every road (default: each road's own speeds).
+    controllers : None, list or dict
+        Controller names of the design (``"passive"``, ``"skyhook"``, ``"lqr"``, ``"lqg"``,
+        ``"mpc"``...), Controller objects, or a dict name → Controller. ``passive`` is always
+        included (the reference).
+    model : {"nonlinear", "linear"}
+        The simulated plant.
+    wheels : {"rigid", "unsprung"}, optional
+        Plant wheels; default unsprung when the design has wheel masses.
+    duration : float, optional
+        Drive time (s); default 25 s (8 s with ``quick``), obstacles until 5 s after the
+        obstacle has passed under the rear station.
+    settle : float, optional
+        Start transient left out of the metrics (s); default 4 s on the sine road, 2 s on
+        random roads, 0 on obstacles.
+    quick : bool
+        Shorter drives (for a first look and tests).
+    dt : float
+        Output step (s); 2 ms (500 Hz, the sampling the ride filters need).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per road, speed and controller; columns :data:`COLUMNS`.
+    """
+    runs = run_comparison(
+        design_or_vehicle,
+        roads,
+        speeds,
+        controllers,
+        model=model,
+        wheels=wheels,
+        duration=duration,
+        settle=settle,
+        quick=quick,
+        dt=dt,
+    )
+    return comparison_table(runs)
+
+
+def pitch_acc_psd(run: ComparisonRun, segment: float = 4.0) -> tuple[np.ndarray, np.ndarray]:
+    """One-sided PSD of the pitch acceleration of a run after its settle time (Welch).
+
+    Returns
+    -------
+    f : ndarray
+        Frequencies (Hz).
+    psd : ndarray
+        PSD ((rad/s²)²/Hz).
+    """
+    t = run.t
+    a = run.signals["phi_acc"][t >= t[0] + run.settle]
+    fs = 1.0 / float(np.mean(np.diff(t)))
+    nper = int(min(a.size, max(16, round(segment * fs))))
+    f, p = _signal.welch(a, fs=fs, nperseg=nper)
+    return f, p
