@@ -8,6 +8,7 @@ Quick start::
 """
 
 from tracksusp import analytic, lti, simulate  # simulate: a callable module
+from tracksusp.active.compare import compare
 from tracksusp.design import load_design, m113
 from tracksusp.errors import DesignError, NumericalError
 from tracksusp.vehicle import CrewPoint, Damper, Station, Vehicle
@@ -26,5 +27,6 @@ __all__ = [
     "analytic",
     "lti",
     "simulate",
+    "compare",
     "__version__",
 ]

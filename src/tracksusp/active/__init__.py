@@ -3,8 +3,46 @@
 Every controller implements :class:`~tracksusp.active.base.Controller`, so passive, skyhook,
 LQR and MPC are interchangeable in :func:`tracksusp.simulate` and in studies. The controller's
 model is the LTI ``hull_model(..., actuators=...)``; the simulated plant is the nonlinear model.
+
+=================================  ==========================================================
+module                             contents
+=================================  ==========================================================
+:mod:`~tracksusp.active.base`      ``ActuatorSpec``, ``Measurement``, ``Controller``,
+                                   ``Passive``
+:mod:`~tracksusp.active.skyhook`   ``Skyhook`` (semi-active)
+:mod:`~tracksusp.active.model`     ``design_model``: LTI hull + actuator lag, sampled
+:mod:`~tracksusp.active.preview`   ``road_preview``: the road known ahead, as a linear model
+:mod:`~tracksusp.active.cost`      ``CostWeights``: Bryson's-rule ride cost
+:mod:`~tracksusp.active.lqr`       ``LQR`` (feedback + preview feed-forward), gain helpers
+:mod:`~tracksusp.active.lqg`       ``LQG`` (Kalman filter on realistic sensors)
+:mod:`~tracksusp.active.mpc`       ``MPC`` (CasADi QP solvers or the dual active-set solver)
+:mod:`~tracksusp.active.spec`      design-file sections ``[active]``, ``[controllers]``
+:mod:`~tracksusp.active.compare`   ``compare``: the comparison table
+:mod:`~tracksusp.active.ride_speed` ride-limited speed (6 W) with active suspension
+:mod:`~tracksusp.active.loop`      ``simulate_lti``: a closed loop on the LTI model
+=================================  ==========================================================
 """
 
 from tracksusp.active.base import ActuatorSpec, Controller, Measurement, Passive
+from tracksusp.active.compare import compare
+from tracksusp.active.cost import CostWeights
+from tracksusp.active.lqg import LQG
+from tracksusp.active.lqr import LQR
+from tracksusp.active.mpc import MPC
+from tracksusp.active.skyhook import Skyhook
+from tracksusp.active.spec import build_controller, controllers_for
 
-__all__ = ["ActuatorSpec", "Controller", "Measurement", "Passive"]
+__all__ = [
+    "ActuatorSpec",
+    "Controller",
+    "Measurement",
+    "Passive",
+    "Skyhook",
+    "LQR",
+    "LQG",
+    "MPC",
+    "CostWeights",
+    "compare",
+    "build_controller",
+    "controllers_for",
+]
