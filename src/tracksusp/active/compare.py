@@ -336,9 +336,8 @@ def _controllers(vehicle: Vehicle, controllers) -> dict[str, Controller]:
                 out[c.name] = c
             else:
                 raise DesignError("controllers", c, "controller names or Controller objects")
-    if "passive" not in out:
-        out = {"passive": Passive(), **out}
-    return out
+    passive = out.pop("passive", None) or Passive()
+    return {"passive": passive, **out}
 
 
 def comparison_table(runs: list[ComparisonRun]) -> pd.DataFrame:
