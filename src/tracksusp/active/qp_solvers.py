@@ -211,13 +211,23 @@ class DualActiveSetQP:
         A ``"condensed"`` layout.
     tol : float
         Feasibility tolerance on the rows, relative to each row's scale ``sqrt(M_ii)``.
-    max_iter : int
-        Active-set changes before giving up (the result is then flagged not ok).
+    max_iter : int, optional
+        Active-set changes before giving up (default 4 × the number of variables).
+    fallback : str or None
+        CasADi solver used for a sample on which the iteration stalls or cycles (a degenerate
+        active set, e.g. nearly every force at its bound); ``None`` flags the result not ok
+        instead. Counted in :attr:`n_fallback`.
     """
 
     name = "dual"
 
-    def __init__(self, layout: QPLayout, tol: float = 1e-9, max_iter: int = 1000):
+    def __init__(
+        self,
+        layout: QPLayout,
+        tol: float = 1e-9,
+        max_iter: int | None = None,
+        fallback: str | None = "daqp",
+    ):
         if layout.kind != "condensed":
             raise DesignError("solver", "dual", "a condensed QP layout")
         self.layout = layout
@@ -235,10 +245,14 @@ class DualActiveSetQP:
         self._scale = np.sqrt(np.maximum(np.diag(self._M), 1e-300))
         self.tol = float(tol)
         self._tolv = self.tol * np.maximum(self._scale, 1e-300)
-        self.max_iter = int(max_iter)
+        self.max_iter = int(max_iter) if max_iter is not None else 4 * n
+        self.fallback = fallback
+        self._fallback_solver = None
+        self.n_fallback = 0
         self._n = n
         self._na = A.shape[0]
         self._active = np.zeros(0, dtype=int)
+        self._warm_used = False
 
     def _residual(self, z, d, out):
         """``C z − d`` into ``out`` without forming ``C z`` densely (box rows are ±z)."""
@@ -258,6 +272,30 @@ class DualActiveSetQP:
         return 2 * n + (k + na if k < na else k - na)
 
     def solve(self, g, lba, uba, lbx, ubx, z0=None, lam_x0=None, lam_a0=None) -> QPResult:
+        res = self._solve(g, lba, uba, lbx, ubx, warm=True)
+        if not res.ok and self._warm_used:  # a stale warm start can stall: retry cold
+            res2 = self._solve(g, lba, uba, lbx, ubx, warm=False)
+            res2.iterations += res.iterations
+            res = res2
+        if not res.ok and self.fallback:
+            # degenerate active sets (more active rows than the dual can tell apart) can make
+            # the iteration cycle: solve this sample with a general active-set solver
+            if self._fallback_solver is None:
+                self._fallback_solver = CasadiQP(self.layout, self.fallback)
+            res2 = self._fallback_solver.solve(g, lba, uba, lbx, ubx)
+            res2.iterations += res.iterations
+            res2.status = f"{self.fallback} (dual stalled: {res.status})"
+            self.n_fallback += 1
+            if res2.ok:
+                d = np.concatenate([ubx, -lbx, uba, -lba])
+                r = np.full(d.size, -np.inf)
+                fin = np.isfinite(d)
+                r[fin] = self._residual(res2.z, np.where(fin, d, 0.0), np.empty(d.size))[fin]
+                self._active = np.flatnonzero(r >= -self._tolv)
+            return res2
+        return res
+
+    def _solve(self, g, lba, uba, lbx, ubx, warm: bool) -> QPResult:
         d = np.concatenate([ubx, -lbx, uba, -lba])
         infinite = ~np.isfinite(d)
         d[infinite] = 0.0
@@ -266,7 +304,8 @@ class DualActiveSetQP:
         tol = self._tolv
         r = np.empty(d.size)
         # warm start from the previous active set: rows whose multiplier stays positive
-        P = [int(i) for i in self._active if not infinite[i]]
+        P = [int(i) for i in self._active if not infinite[i]] if warm else []
+        self._warm_used = bool(P)
         lam = np.zeros(0)
         for _ in range(2):
             if not P:
@@ -283,7 +322,12 @@ class DualActiveSetQP:
         if P and lam.size != len(P):
             P, lam = [], np.zeros(0)
         it = 0
+        seen: set = set()
         while True:
+            key = frozenset(P)
+            if key in seen:  # cycling: give up on this sample
+                break
+            seen.add(key)
             if P:
                 a = np.array(P)
                 z = z_u - HinvCt[:, a] @ lam
@@ -325,7 +369,7 @@ class DualActiveSetQP:
                 if not P:
                     break
         self._active = np.zeros(0, dtype=int)
-        return QPResult(z, None, None, False, it, "max_iter")
+        return QPResult(z, None, None, False, it, "stalled")
 
     def reset(self) -> None:
         """Forget the warm-start active set."""
