@@ -200,7 +200,8 @@ def main(argv=None) -> int:
     rows.append(summarise("tracksusp MPC, dual (default)", times, ref_cost, bound, ref_cost, fb,
                           n_steps, f"median of {len(reps)} runs"))
     print(f"reference closed-loop cost {ref_cost:.6g}, force bound active {100 * bound:.0f} % "
-          "of the steps", flush=True)
+          f"of the steps; dual solver: {ref.qp.n_fallback} samples handed to DAQP, QP "
+          f"iterations median {np.median(ref._iters) if ref._iters else 0:g}", flush=True)
 
     solvers = [
         ("hpipm", {"hpipm": {"res_g_max": 1e-6, "res_b_max": 1e-8, "res_d_max": 1e-8,
