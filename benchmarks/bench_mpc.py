@@ -115,12 +115,7 @@ def dompc_step(mpc):
     ctl = do_mpc.controller.MPC(model)
     ctl.set_param(n_horizon=N, t_step=m.dt, n_robust=0, store_full_solution=False)
     ctl.settings.supress_ipopt_output()  # printing only; the solver settings stay default
-    y = (
-        ca.DM(cm.C) @ x
-        + ca.DM(cm.D) @ u
-        + ca.DM(cm.Dw) @ w0
-        + ca.DM(cm.Dwd) @ (w1 - w0) / m.dt
-    )
+    y = ca.DM(cm.C) @ x + ca.DM(cm.D) @ u + ca.DM(cm.Dw) @ w0 + ca.DM(cm.Dwd) @ (w1 - w0) / m.dt
     lterm = y.T @ ca.DM(cm.W) @ y + u.T @ ca.DM(cm.R) @ u
     mterm = x.T @ ca.DM(mpc.P) @ x + 2 * pN.T @ x
     ctl.set_objective(mterm=mterm, lterm=lterm)
@@ -133,7 +128,9 @@ def dompc_step(mpc):
     defl = ca.DM(Cd) @ x + ca.DM(Dwd_defl) @ w0
     rho1, _ = mpc.layout.rho
     ctl.set_nl_cons("defl_up", defl, ub=mpc.stroke[1], soft_constraint=True, penalty_term_cons=rho1)
-    ctl.set_nl_cons("defl_lo", -defl, ub=mpc.stroke[0], soft_constraint=True, penalty_term_cons=rho1)
+    ctl.set_nl_cons(
+        "defl_lo", -defl, ub=mpc.stroke[0], soft_constraint=True, penalty_term_cons=rho1
+    )
     tvp = ctl.get_tvp_template()
     Hs = rp.heights(N + 1)  # (N+2, n_w, n_xi)
     SN = np.linalg.matrix_power(rp.S, N)
@@ -197,15 +194,32 @@ def main(argv=None) -> int:
         reps.append((np.median(times), times, cost, bound, step.fallbacks))
     reps.sort(key=lambda r: r[0])
     _, times, ref_cost, bound, fb = reps[len(reps) // 2]
-    rows.append(summarise("tracksusp MPC, dual (default)", times, ref_cost, bound, ref_cost, fb,
-                          n_steps, f"median of {len(reps)} runs"))
-    print(f"reference closed-loop cost {ref_cost:.6g}, force bound active {100 * bound:.0f} % "
-          f"of the steps; dual solver: {ref.qp.n_fallback} samples handed to DAQP, QP "
-          f"iterations median {np.median(ref._iters) if ref._iters else 0:g}", flush=True)
+    rows.append(
+        summarise(
+            "tracksusp MPC, dual (default)",
+            times,
+            ref_cost,
+            bound,
+            ref_cost,
+            fb,
+            n_steps,
+            f"median of {len(reps)} runs",
+        )
+    )
+    print(
+        f"reference closed-loop cost {ref_cost:.6g}, force bound active {100 * bound:.0f} % "
+        f"of the steps; dual solver: {ref.qp.n_fallback} samples handed to DAQP, QP "
+        f"iterations median {np.median(ref._iters) if ref._iters else 0:g}",
+        flush=True,
+    )
 
     solvers = [
-        ("hpipm", {"hpipm": {"res_g_max": 1e-6, "res_b_max": 1e-8, "res_d_max": 1e-8,
-                             "res_m_max": 1e-8}}, n_steps, "res_g 1e-6 (at 1e-9 it stalls)"),
+        (
+            "hpipm",
+            {"hpipm": {"res_g_max": 1e-6, "res_b_max": 1e-8, "res_d_max": 1e-8, "res_m_max": 1e-8}},
+            n_steps,
+            "res_g 1e-6 (at 1e-9 it stalls)",
+        ),
         ("qpoases", None, n_steps, "initialStatusBounds=inactive"),
         ("osqp", None, n_steps, "eps 1e-8, polish"),
         ("daqp", None, n_steps, ""),
@@ -237,15 +251,29 @@ def main(argv=None) -> int:
     _, mpc_d = problem("dual")
     step = dompc_step(mpc_d)
     times, cost, bnd, _ = closed_loop(step, mpc_d, road, n_steps)
-    rows.append(summarise("do-mpc default (IPOPT)", times, cost, bnd, ref_cost, 0, n_steps,
-                          "make_step incl. tvp callback"))
+    rows.append(
+        summarise(
+            "do-mpc default (IPOPT)",
+            times,
+            cost,
+            bnd,
+            ref_cost,
+            0,
+            n_steps,
+            "make_step incl. tvp callback",
+        )
+    )
     dompc_median = rows[-1]["median_ms"]
 
     print()
-    print(f"M113 2-DOF, 5 actuators (10 Hz lag, 9 states), N = 50, dt = 0.02 s, |u| <= "
-          f"{FORCE_LIMIT / 1e3:g} kN, class D at 30 km/h, {n_steps}-step closed loop")
-    print("| controller step | median | p95 | max | force bound active | closed-loop cost "
-          "vs reference | fallbacks | speed-up vs do-mpc (median) | note |")
+    print(
+        f"M113 2-DOF, 5 actuators (10 Hz lag, 9 states), N = 50, dt = 0.02 s, |u| <= "
+        f"{FORCE_LIMIT / 1e3:g} kN, class D at 30 km/h, {n_steps}-step closed loop"
+    )
+    print(
+        "| controller step | median | p95 | max | force bound active | closed-loop cost "
+        "vs reference | fallbacks | speed-up vs do-mpc (median) | note |"
+    )
     print("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(

@@ -45,7 +45,7 @@ def skyhook_force(v_hull, defl_dot, c_sky: float, c_min: float, c_max: float) ->
     dd = np.asarray(defl_dot, dtype=float)
     want = -c_sky * v
     possible = want * dd < 0.0
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         c = np.where(possible, np.abs(want) / np.where(dd == 0.0, 1.0, np.abs(dd)), c_min)
     c = np.clip(c, c_min, c_max)
     return -c * dd
