@@ -36,7 +36,7 @@ RIDE_SPEED_COLUMNS = (
 
 def active_ride_speeds(
     design_or_vehicle=None,
-    road_classes=("C", "D", "E"),
+    road_classes=("D", "E", "F"),
     controllers=("lqr", "mpc"),
     *,
     limit: float = 6.0,
