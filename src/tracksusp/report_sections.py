@@ -556,10 +556,44 @@ def ride_section(ctx: ReportContext) -> Section:
     return s
 
 
+def _active_ride_speed_one(vehicle, road_class: str, quick: bool):
+    from tracksusp.active.ride_speed import active_ride_speeds
+
+    return active_ride_speeds(
+        vehicle,
+        road_classes=(road_class,),
+        duration=12.0 if quick else 20.0,
+        settle=3.0,
+        n_grid=5 if quick else 6,
+        xtol=0.25,
+    )
+
+
+def _active_ride_speeds_parallel(vehicle, classes, quick: bool) -> pd.DataFrame:
+    """Active ride-limited speeds, one road class per process (the searches are independent)."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    from tracksusp.study.executors import available_workers
+
+    workers = min(len(classes), available_workers())
+    if workers <= 1:
+        parts = [_active_ride_speed_one(vehicle, c, quick) for c in classes]
+    else:
+        with ProcessPoolExecutor(workers) as pool:
+            parts = list(
+                pool.map(
+                    _active_ride_speed_one,
+                    [vehicle] * len(classes),
+                    classes,
+                    [quick] * len(classes),
+                )
+            )
+    return pd.concat(parts, ignore_index=True)
+
+
 def active_section(ctx: ReportContext) -> Section:
     """Section 5: passive, skyhook, LQR, LQG and MPC on the same roads and metrics."""
     from tracksusp.active.compare import comparison_table, pitch_acc_psd, run_comparison
-    from tracksusp.active.ride_speed import active_ride_speeds
     from tracksusp.active.spec import controllers_for
     from tracksusp.plots.active import (
         plot_pitch_acc_history,
@@ -594,7 +628,7 @@ def active_section(ctx: ReportContext) -> Section:
         "with noise), MPC (CasADi QP, force bound and soft stroke limits, LQR fallback)."
     )
     ctx.progress("  active: comparison runs")
-    runs = run_comparison(v, quick=ctx.quick, wheels="rigid")
+    runs = run_comparison(v, quick=ctx.quick)
     table = comparison_table(runs)
     cols = [
         "road",
@@ -652,16 +686,8 @@ def active_section(ctx: ReportContext) -> Section:
             f"PSD of pitch acceleration on {road} at {3.6 * speed:.0f} km/h.",
         )
     ctx.progress("  active: ride-limited speed (6 W) with LQR and MPC")
-    classes = ("D", "E") if ctx.quick else ("C", "D", "E")
-    rs = active_ride_speeds(
-        v,
-        road_classes=classes,
-        wheels="rigid",
-        duration=12.0 if ctx.quick else 20.0,
-        settle=3.0,
-        n_grid=5 if ctx.quick else 6,
-        xtol=0.25,
-    )
+    classes = ("E",) if ctx.quick else ("D", "E", "F")
+    rs = _active_ride_speeds_parallel(v, classes, ctx.quick)
     s.table(
         "active_ride_speed",
         rs,
