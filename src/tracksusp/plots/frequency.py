@@ -161,7 +161,14 @@ def plot_avoidance_chart(
         finite = z[np.isfinite(z)]
         vmax = np.percentile(finite, 99.5) if finite.size else 1.0
         mesh = ax.pcolormesh(
-            m.wavelengths, vk, z, shading="auto", cmap="viridis", vmin=0, vmax=vmax
+            m.wavelengths,
+            vk,
+            z,
+            shading="auto",
+            cmap="viridis",
+            vmin=0,
+            vmax=vmax,
+            rasterized=True,  # a raster inside SVG/PDF: the vector mesh would be ~10 MB
         )
         fig.colorbar(mesh, ax=ax, label=f"{m.output} amplitude ({unit})")
         _mode_lines(ax, m, vk.max())
