@@ -26,7 +26,16 @@ from tracksusp.vehicle import CrewPoint, Damper, Station, Vehicle
 
 __all__ = ["load_design", "loads_design", "m113", "bundled_designs", "design_path"]
 
-_TOP_KEYS = {"design", "vehicle", "assumptions", "roads", "active", "controllers", "study"}
+_TOP_KEYS = {
+    "design",
+    "vehicle",
+    "assumptions",
+    "sources",
+    "roads",
+    "active",
+    "controllers",
+    "study",
+}
 _VEHICLE_KEYS = {
     "sprung_mass",
     "pitch_inertia",
@@ -374,6 +383,12 @@ def _from_document(doc: dict, base_dir: Path) -> Vehicle:
             "assumptions", assumptions, "a table of strings (value = why it is assumed)"
         )
     extras["assumptions"] = dict(assumptions)
+    sources = doc.get("sources", {})
+    if not isinstance(sources, dict) or not all(isinstance(v, str) for v in sources.values()):
+        raise DesignError(
+            "sources", sources, "a table of strings (value = where the number comes from)"
+        )
+    extras["sources"] = dict(sources)
     for section, (module, func) in _SECTION_PARSERS.items():
         if section in doc:
             parser = _section_parser(section, module, func)

@@ -100,7 +100,7 @@ def _inline(text: str) -> str:
 
 def _fmt(value, floatfmt: str) -> str:
     if isinstance(value, float):
-        return floatfmt.format(value)
+        return "–" if value != value else floatfmt.format(value)  # NaN: no value
     return str(value)
 
 
@@ -111,7 +111,7 @@ def _table_html(t: Table) -> str:
         for row in t.frame.itertuples(index=False)
     )
     cap = f"<caption>{_inline(t.caption)}</caption>" if t.caption else ""
-    return f'<table>{cap}<thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>\n<p class="csv"><a href="data/{t.name}.csv">{t.name}.csv</a></p>'
+    return f'<div class="scroll"><table>{cap}<thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table></div>\n<p class="csv"><a href="data/{t.name}.csv">{t.name}.csv</a></p>'
 
 
 def _table_md(t: Table) -> str:
@@ -129,7 +129,7 @@ h1{border-bottom:2px solid #444}h2{border-bottom:1px solid #bbb;margin-top:2em}
 table{border-collapse:collapse;margin:1em 0;font-size:0.9em}caption{caption-side:top;text-align:left;font-style:italic;padding:0.3em 0}
 th,td{border:1px solid #ccc;padding:0.25em 0.6em;text-align:right}th{background:#f0f0f0}td:first-child,th:first-child{text-align:left}
 figure{margin:1.5em 0}figure img{max-width:100%;border:1px solid #ddd}figcaption{font-size:0.9em;color:#444}
-code{background:#f4f4f4;padding:0 0.2em}.csv{font-size:0.8em;margin-top:-0.8em}nav li{margin:0.1em 0}
+code{background:#f4f4f4;padding:0 0.2em}.scroll{overflow-x:auto}.csv{font-size:0.8em;margin-top:-0.8em}nav li{margin:0.1em 0}
 """
 
 

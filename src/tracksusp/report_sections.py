@@ -28,14 +28,87 @@ def vehicle_section(ctx: ReportContext) -> Section:
         f"{v.extras.get('description', v.name)}. Per-station values are per station per side; "
         "positions from the CG, positive ahead. SI units."
     )
+    sources = v.extras.get("sources", {})
+    assumed = v.extras.get("assumptions", {})
+
+    def source(key: str) -> str:
+        if key in assumed:
+            return "assumption: " + assumed[key]
+        return sources.get(key, "not stated in the design file")
+
+    d0 = next((st.damper for st in v.stations if st.damper), None)
+    s0 = v.stations[0]
     rows = [
-        ("sprung mass m_s", v.sprung_mass, "kg"),
-        ("pitch inertia J_y", v.pitch_inertia, "kg·m²"),
-        ("roll inertia J_x", v.roll_inertia, "kg·m²"),
-        ("track centre distance B", v.track_width, "m"),
-        ("static deflection m_s·g/(2ΣC)", v.static_deflection, "m"),
+        ("sprung mass m_s", v.sprung_mass, "kg", source("vehicle.sprung_mass")),
+        ("pitch inertia J_y", v.pitch_inertia, "kg·m²", source("vehicle.pitch_inertia")),
+        ("roll inertia J_x", v.roll_inertia, "kg·m²", source("vehicle.roll_inertia")),
+        ("track centre distance B", v.track_width, "m", source("vehicle.track_width")),
+        (
+            "wheel rate C (mean)",
+            float(v.stiffness.mean()),
+            "N/m",
+            source("vehicle.station_defaults.stiffness"),
+        ),
+        (
+            "station positions x_i",
+            ", ".join(f"{x:+.4g}" for x in v.x),
+            "m",
+            source("vehicle.stations.x"),
+        ),
+        (
+            "damper stations",
+            ", ".join(map(str, v.damper_stations)) or "none",
+            "",
+            source("vehicle.dampers.stations"),
+        ),
+        (
+            "damper compression μ1",
+            d0.compression if d0 else 0.0,
+            "N·s/m",
+            source("vehicle.dampers.compression"),
+        ),
+        (
+            "damper rebound μ2",
+            d0.rebound if d0 else 0.0,
+            "N·s/m",
+            source("vehicle.dampers.rebound"),
+        ),
+        (
+            "unsprung mass per station",
+            s0.unsprung_mass,
+            "kg",
+            source("vehicle.station_defaults.unsprung_mass"),
+        ),
+        (
+            "contact stiffness",
+            s0.contact_stiffness,
+            "N/m",
+            source("vehicle.station_defaults.contact_stiffness"),
+        ),
+        ("jounce travel", s0.jounce_travel, "m", source("vehicle.station_defaults.jounce_travel")),
+        (
+            "rebound travel",
+            s0.rebound_travel,
+            "m",
+            source("vehicle.station_defaults.rebound_travel"),
+        ),
+        ("static deflection m_s·g/(2ΣC)", v.static_deflection, "m", "computed"),
     ]
-    s.table("vehicle", pd.DataFrame(rows, columns=["quantity", "value", "unit"]), "Hull parameters")
+    for c in v.crew:
+        rows.append(
+            (
+                f"crew point {c.name} (x, y, z)",
+                f"{c.x:g}, {c.y:g}, {c.z:g}",
+                "m",
+                source(f"vehicle.crew.{c.name}"),
+            )
+        )
+    s.table(
+        "vehicle",
+        pd.DataFrame(rows, columns=["quantity", "value", "unit", "source"]),
+        "Vehicle parameters and where each comes from (the design file's [sources] and "
+        "[assumptions])",
+    )
     st = pd.DataFrame(
         [
             {
@@ -53,14 +126,6 @@ def vehicle_section(ctx: ReportContext) -> Section:
         ]
     )
     s.table("stations", st, "Road-wheel stations (per side)")
-    if v.crew:
-        s.table(
-            "crew",
-            pd.DataFrame(
-                [{"crew point": c.name, "x (m)": c.x, "y (m)": c.y, "z (m)": c.z} for c in v.crew]
-            ),
-            "Crew points (from the CG)",
-        )
     s.figure(
         "layout",
         plot_layout(v),
