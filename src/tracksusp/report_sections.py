@@ -627,10 +627,10 @@ def _active_ride_speed_one(vehicle, road_class: str, quick: bool):
     return active_ride_speeds(
         vehicle,
         road_classes=(road_class,),
-        duration=12.0 if quick else 20.0,
+        duration=12.0 if quick else 15.0,
         settle=3.0,
-        n_grid=5 if quick else 6,
-        xtol=0.25,
+        n_grid=5,
+        xtol=0.5,
     )
 
 
@@ -640,19 +640,13 @@ def _active_ride_speeds_parallel(vehicle, classes, quick: bool) -> pd.DataFrame:
 
     from tracksusp.study.executors import available_workers
 
+    args = ([vehicle] * len(classes), list(classes), [quick] * len(classes))
     workers = min(len(classes), available_workers())
     if workers <= 1:
-        parts = [_active_ride_speed_one(vehicle, c, quick) for c in classes]
+        parts = list(map(_active_ride_speed_one, *args))
     else:
         with ProcessPoolExecutor(workers) as pool:
-            parts = list(
-                pool.map(
-                    _active_ride_speed_one,
-                    [vehicle] * len(classes),
-                    classes,
-                    [quick] * len(classes),
-                )
-            )
+            parts = list(pool.map(_active_ride_speed_one, *args))
     return pd.concat(parts, ignore_index=True)
 
 
@@ -756,7 +750,7 @@ def active_section(ctx: ReportContext) -> Section:
     s.table(
         "active_ride_speed",
         rs,
-        "Ride-limited speed (6 W absorbed power at the driver, nonlinear "
+        "Ride-limited speed (6 W absorbed power at the driver over 15 s drives, to 0.5 m/s; nonlinear "
         "plant, time domain): how much faster the vehicle may drive with LQR and MPC.",
         floatfmt="{:.3g}",
     )
