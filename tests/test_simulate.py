@@ -18,6 +18,7 @@ import os
 import numpy as np
 import pandas as pd
 import pytest
+import scipy.linalg
 from conftest import symmetric_vehicle
 from scipy.interpolate import PchipInterpolator
 
@@ -34,7 +35,7 @@ from tracksusp.paper_figures import (
     symmetric_dampers,
 )
 from tracksusp.road import HalfRound, Iso8608Road, Profile, SineRoad, TwoTrackRoad
-from tracksusp.vehicle import GRAVITY, with_damper
+from tracksusp.vehicle import GRAVITY, Damper, with_damper, with_dampers_on
 
 DEG = math.pi / 180
 
@@ -120,6 +121,43 @@ def test_small_amplitude_nonlinear_matches_linear(sym, dofs, wheels):
         assert _rel(nl[name], lin[name]) < 1e-6, name
 
 
+def test_plants_of_equal_structure_share_code_and_others_do_not(vehicle, monkeypatch):
+    """The RK4/output functions are cached per plant *structure* (in-process, and compiled on
+    disk under the same key), every number being a run-time parameter. Regression: until
+    4318c56 the structure did not say which stations carry a damper, so a plant built after
+    one with fewer dampers ran that plant's code (its missing damper terms) and a run's result
+    depended on which test had built a plant first in the process -- the intermittent
+    small-amplitude and big-bump failures. Whatever the build order, each run must be
+    bit-identical to the same run from an empty cache."""
+    import tracksusp.rk4 as rk4
+
+    table = Damper(11.9e3, 19.8e3, (-1.0, -0.1, 0.0, 0.1, 1.0), (-8e3, -1.5e3, 0.0, 2.5e3, 12e3))
+    variants = {
+        "dampers 1, 2, 5": vehicle,
+        "dampers everywhere": with_dampers_on(vehicle, range(1, 6)),
+        "damper tables at 1, 2, 5": dataclasses.replace(
+            vehicle,
+            stations=tuple(
+                dataclasses.replace(s, damper=table if s.damper else None) for s in vehicle.stations
+            ),
+        ),
+    }
+    road = SineRoad(0.05, 6.0)
+
+    def run(v):
+        return simulate(v, road, 8.0, 1.0, "nonlinear").stack("force_total")
+
+    fresh = {}
+    for name, v in variants.items():
+        monkeypatch.setattr(rk4, "_CACHE", {})
+        fresh[name] = run(v)
+    monkeypatch.setattr(rk4, "_CACHE", {})
+    for name in [*variants, *reversed(variants)]:
+        np.testing.assert_array_equal(run(variants[name]), fresh[name], err_msg=name)
+    # ... and the layouts really differ (the check above is not comparing equal runs)
+    assert _rel(fresh["dampers everywhere"], fresh["dampers 1, 2, 5"]) > 1e-3
+
+
 def test_small_amplitude_random_road_with_small_angle_kinematics(m113_sym):
     """The asymmetric M113 (φ0 ≠ 0) with the small-angle kinematics: same agreement on a
     random road."""
@@ -175,12 +213,37 @@ def test_forced_response_matches_paper_for_symmetric_layout(sym):
     assert _rel(lin["pitch"], ref) < 1e-8
 
 
-def test_fig7_data_and_lift_off_of_the_m113():
+def test_fig7_data_the_coupled_m113_against_the_paper(vehicle):
+    """Fig. 7 data for the real (asymmetric) M113. The linear curve is the exact free response
+    e^{At}x0 of the coupled model. Against the paper's decoupled solution it differs, to
+    first order, by (a) the drift of the coupled pitch eigenvalue from the paper's −n ± jω_d,
+    |Δn| + |Δω_d| times t·e^{−nt} ≤ 1/(n e), and (b) the bounce mode's pitch component excited
+    by φ0 (modal decomposition of x0): the sum is the tolerance (measured 0.74 % against a
+    bound of 2.1 %). The nonlinear curve is the nonlinear run, in which 3° nose up lifts the
+    front wheels (1.31 m · sin 3° = 68 mm > 58 mm static deflection)."""
     data = free_decay_data(duration=2.0)
-    assert data.analytic[0] == pytest.approx(3 * DEG)
-    for y in data.simulated.values():
-        assert y[0] == pytest.approx(3 * DEG)
-        assert _rel(y, data.analytic) < 0.05  # the M113 is nearly symmetric: close to the paper
+    phi0 = 3 * DEG
+    assert data.analytic[0] == pytest.approx(phi0)
+    A = np.asarray(hull_model(vehicle).A)
+    x0 = np.array([0.0, phi0, 0.0, 0.0])
+    k = np.arange(0, data.t.size, 50)
+    exact = np.array([(scipy.linalg.expm(A * data.t[i]) @ x0)[1] for i in k])
+    np.testing.assert_allclose(data.simulated["linear"][k], exact, rtol=0, atol=1e-10 * phi0)
+    lam, vec = np.linalg.eig(A)
+    c = np.linalg.solve(vec, x0)
+    w_phi = analytic.pitch_natural_frequency(vehicle)
+    n, wd = analytic.pitch_damping_rate(vehicle), analytic.pitch_damped_frequency(vehicle)
+    is_pitch = np.abs(np.abs(lam) - w_phi) < 0.5 * w_phi
+    assert is_pitch.sum() == 2
+    p = lam[is_pitch][0]
+    drift = (abs(-p.real - n) + abs(abs(p.imag) - wd)) / (n * math.e)
+    bounce_part = np.sum(np.abs(c[~is_pitch] * vec[1, ~is_pitch])) / phi0
+    assert 0.0 < _rel(data.simulated["linear"], data.analytic) < drift + bounce_part
+    nl = simulate(vehicle, None, 1.0, 2.0, "nonlinear", phi0=phi0)
+    np.testing.assert_array_equal(data.simulated["nonlinear"], nl["pitch"])
+    assert nl["pitch"][0] == pytest.approx(phi0)
+    assert nl["lift_off[1]"][0] == 1.0 and nl["lift_off[5]"][0] == 0.0
+    assert np.all(nl.stack("force_total") >= 0.0)
 
 
 def test_fig12_variants_collapse_for_linear_symmetric_characteristics(sym):
@@ -272,11 +335,9 @@ def test_big_bump_rigid_lift_off_and_stops(vehicle, big_bump):
     never negative), the bump stops engage exactly beyond the jounce travel, and during the
     first stop contact the stop (an extra upward force) limits the compression compared with
     the same run without stops (identical until the contact)."""
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setenv("TRACKSUSP_JIT", "0")
-        tr = simulate(vehicle, big_bump, 30 / 3.6, 4.0, "nonlinear")
-        free = simulate(vehicle, big_bump, 30 / 3.6, 4.0, "nonlinear", bump_stops=False)
-        lin = simulate(vehicle, big_bump, 30 / 3.6, 4.0, "linear")
+    tr = simulate(vehicle, big_bump, 30 / 3.6, 4.0, "nonlinear")
+    free = simulate(vehicle, big_bump, 30 / 3.6, 4.0, "nonlinear", bump_stops=False)
+    lin = simulate(vehicle, big_bump, 30 / 3.6, 4.0, "linear")
     F = tr.stack("force_total")
     lifted = tr.stack("lift_off") > 0.5
     assert lifted.any()
@@ -406,7 +467,10 @@ def test_actuator_lag_limit_and_static_shift(sym, model):
     assert tr.meta["controller_stats"] == {"calls": 800}
     hm = hull_matrices(sym)
     q_ss = np.linalg.solve(hm.K, hm.geometry.G.T @ np.full(5, 2 * 3000.0))
-    assert tr["z"][-1] == pytest.approx(q_ss[0], rel=1e-3)
+    # after 8 s the slowest transient (bounce, Σ2μ/2m_s ≈ 8 1/s) is down by e^-60: the hull
+    # sits at the static shift to rounding
+    assert tr["z"][-1] == pytest.approx(q_ss[0], rel=1e-9)
+    assert abs(tr["phi"][-1]) < 1e-9 * abs(q_ss[0])  # symmetric layout: no pitch
     big = simulate(sym, None, 1.0, 0.1, model, ConstantForce(5e4, limit=2e3), **kw)
     np.testing.assert_allclose(big["u_cmd[1]"], 2e3)
     assert big.meta["controller_saturated_calls"] == big.meta["controller_calls"] == 10
