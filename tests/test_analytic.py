@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -172,6 +171,6 @@ def test_bad_arguments_name_the_argument(vehicle):
 
 def test_paper_solution_refuses_an_overdamped_pitch_mode(vehicle):
     heavy = with_damper(vehicle, 5e5)
+    assert analytic.pitch_damping_rate(heavy) > analytic.pitch_natural_frequency(heavy)
     with pytest.raises(ValueError, match="underdamped"):
         analytic.free_pitch_response(heavy, [0.0, 1.0], 0.05)
-    assert dataclasses.is_dataclass(heavy)

@@ -141,13 +141,10 @@ MALFORMED = [
         _mutate("jounce_travel = 0.15", "jounce_travel = -0.15"),
         "vehicle.station_defaults.jounce_travel",
     ),
-    ("spring table mismatch", M113_TEXT + "\n", None),
 ]
 
 
-@pytest.mark.parametrize(
-    "desc,text,field", [m for m in MALFORMED if m[2]], ids=[m[0] for m in MALFORMED if m[2]]
-)
+@pytest.mark.parametrize("desc,text,field", MALFORMED, ids=[m[0] for m in MALFORMED])
 def test_malformed_design_is_rejected_naming_the_field(desc, text, field):
     with pytest.raises(tracksusp.DesignError) as info:
         loads_design(text, source="bad.toml")

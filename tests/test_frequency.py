@@ -388,11 +388,16 @@ def test_other_outputs_band_edges(vehicle, output, limit, model):
 def test_travel_is_the_worst_station_fraction_of_the_stroke(vehicle):
     V, lam, h = 9.0, 4.0, 0.2
     travel = road_amplitude(vehicle, V, lam, h, "travel")
+    # a sine deflection reaches both stops' sides: the shorter travel of each station binds
     per_station = [
-        abs(road_response(vehicle, V, lam, f"defl[{i}]")) * h / 2 / 0.10  # rebound stop binds
-        for i in range(1, 6)
+        abs(road_response(vehicle, V, lam, f"defl[{i}]"))
+        * h
+        / 2
+        / min(s.jounce_travel, s.rebound_travel)
+        for i, s in enumerate(vehicle.stations, start=1)
     ]
     assert travel == pytest.approx(max(per_station), rel=1e-12)
+    assert travel > 0.1  # a real fraction of the stroke, not a vanishing number
 
 
 def test_static_band_starts_at_zero(vehicle):

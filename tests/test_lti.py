@@ -103,31 +103,39 @@ def test_gravity_static_deflection_matches_the_closed_form(vehicle):
 
 @pytest.mark.parametrize("dofs", DOFS)
 def test_stiff_contact_tends_to_rigid_wheels(vehicle, dofs):
-    stiff = dataclasses.replace(
-        vehicle,
-        stations=tuple(
-            dataclasses.replace(s, contact_stiffness=1e11, unsprung_mass=1.0)
-            for s in vehicle.stations
-        ),
-    )
-    rigid = hull_model(stiff, dofs, "rigid")
-    soft = hull_model(stiff, dofs, "unsprung")
-    nc = rigid.ninputs // 2
-    for f in (0.3, 1.0, 2.0, 5.0):
-        s = 2j * np.pi * f
-        Hr = rigid(s)
-        Hu = soft(s)
-        for name in (
-            "z",
-            "phi",
-            "z_acc",
-            "acc_driver",
-            f"defl{'[2]' if len(dofs) == 2 else 'L[2]'}",
-        ):
-            i_r = rigid.output_labels.index(name)
-            i_u = soft.output_labels.index(name)
-            r = Hr[i_r, :nc] + s * Hr[i_r, nc:]  # road velocity = s · road height
-            np.testing.assert_allclose(Hu[i_u, :nc], r, rtol=2e-4, atol=1e-8 * np.max(np.abs(r)))
+    """A wheel of (near) zero mass on a contact spring k_t puts k_t in series with the station's
+    impedance Z = C + jωμ, which becomes Z·k_t/(Z + k_t) = Z·(1 − Z/k_t + ...): the unsprung
+    model differs from the rigid one by O(|Z|/k_t), at most 2·max|Z|/k_t here (5.2e-6 at 5 Hz
+    for k_t = 1e11), and the difference falls exactly as 1/k_t (first order)."""
+    freqs = (0.3, 1.0, 2.0, 5.0)
+    names = ("z", "phi", "z_acc", "acc_driver", f"defl{'[2]' if len(dofs) == 2 else 'L[2]'}")
+
+    def error(kt):
+        stiff = dataclasses.replace(
+            vehicle,
+            stations=tuple(
+                dataclasses.replace(s, contact_stiffness=kt, unsprung_mass=1.0)
+                for s in vehicle.stations
+            ),
+        )
+        rigid = hull_model(stiff, dofs, "rigid")
+        soft = hull_model(stiff, dofs, "unsprung")
+        nc = rigid.ninputs // 2
+        worst = 0.0
+        for f in freqs:
+            s = 2j * np.pi * f
+            Hr, Hu = rigid(s), soft(s)
+            for name in names:
+                row = Hr[rigid.output_labels.index(name)]
+                r = row[:nc] + s * row[nc:]  # road velocity = s · road height
+                u = Hu[soft.output_labels.index(name), :nc]
+                worst = max(worst, np.max(np.abs(u - r)) / np.max(np.abs(r)))
+        return worst
+
+    e10, e11 = error(1e10), error(1e11)
+    Z = np.abs(vehicle.stiffness + 2j * np.pi * max(freqs) * vehicle.damping)
+    assert e11 <= 2 * np.max(Z) / 1e11
+    assert e11 / e10 == pytest.approx(0.1, rel=0.01)
 
 
 def test_roll_model_splits_sides_and_reduces_to_2dof_for_equal_tracks(vehicle):

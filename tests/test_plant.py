@@ -162,7 +162,9 @@ def test_static_equilibrium_with_spring_table():
 @settings(max_examples=40, deadline=None)
 @given(
     steps=st.lists(st.floats(0.01, 0.2), min_size=2, max_size=8),
-    rises=st.lists(st.floats(0.0, 5e4), min_size=8, max_size=8),
+    # force rises in N: flat segments (0) or at least 1 mN; a subnormal rise only made scipy's
+    # own PCHIP overflow (a RuntimeWarning in some runs), it is no spring table
+    rises=st.lists(st.just(0.0) | st.floats(1e-3, 5e4), min_size=8, max_size=8),
     probe=st.lists(st.floats(-0.5, 2.0), min_size=5, max_size=5),
 )
 def test_monotone_table_matches_scipy_pchip(steps, rises, probe):

@@ -101,7 +101,8 @@ def test_failing_cases_are_reported_not_fatal():
     )
     assert list(df["x2"].isna()) == [True, False, True, False]
     assert df["error"].iloc[0].startswith("NumericalError: odd x (at t = 1.5 s)")
-    assert df["error"].iloc[1] is None or (isinstance(df["error"].iloc[1], float))
+    assert pd.isna(df["error"].iloc[1]) and pd.isna(df["error"].iloc[3])  # no error recorded
+    assert list(df["x2"].iloc[[1, 3]]) == [4, 16]
 
 
 def test_interrupt_keeps_finished_rows_and_resume_completes(tmp_path):
