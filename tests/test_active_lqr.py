@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
-from tracksusp.active.base import ActuatorSpec
+from tracksusp.active.base import ActuatorSpec, Measurement
 from tracksusp.active.cost import CostWeights, cost_matrices
 from tracksusp.active.lqr import (
     LQR,
@@ -158,8 +158,33 @@ def test_lqr_controller_clips_and_is_stable(vehicle):
     assert np.max(np.abs(c.closed_loop_poles())) < 1.0
     rp, K_xi = c.road_model(10.0)
     assert K_xi.shape == (5, rp.n_xi)
-    # a large state asks for more than the limit: the returned force is clipped
-    X = np.zeros(c.model.n_x)
-    X[c.model.states.index("phi")] = 0.5
+    # a large state asks for more than the limit: the command is −K X (unclipped) ...
+    m = c.model
+    X = np.zeros(m.n_x)
+    X[m.states.index("phi")] = 0.5
     u = c.command(X, np.zeros(rp.n_xi), 10.0)
+    np.testing.assert_allclose(u, -c.K @ X)
     assert np.max(np.abs(u)) > ACT.force_limit
+    # ... and the force the controller returns is that command clipped to ±force_limit
+    n_w = m.n_w
+
+    def flat_preview(tau):
+        tau = np.atleast_1d(tau)
+        return np.zeros((tau.size, n_w)), np.zeros((tau.size, n_w))
+
+    meas = Measurement(
+        t=0.0,
+        x=X[: m.n_hull],
+        w=np.zeros(n_w),
+        wdot=np.zeros(n_w),
+        defl=np.zeros(n_w),
+        defl_dot=np.zeros(n_w),
+        hull_acc=np.zeros(2),
+        force=X[m.n_hull :],
+        preview=flat_preview,
+        speed=10.0,
+    )
+    c.reset()
+    f = c.force(meas)
+    np.testing.assert_array_equal(f, np.clip(u, -ACT.force_limit, ACT.force_limit))
+    assert c.stats() == {"steps": 1, "saturated_steps": 1}

@@ -221,16 +221,29 @@ def test_failed_solve_falls_back_to_lqr_and_is_counted(vehicle):
 
 
 def test_closed_loop_respects_the_force_limit(vehicle):
-    """A bump with a low force limit on the linear plant: the MPC saturates, never exceeds."""
+    """A bump with a low force limit on the linear plant: the MPC's plans saturate and never
+    exceed the bound. (The plans are checked, not ``u_cmd``: MPC.force and simulate both clip,
+    so the delivered command is within the limit whatever the QP returns.)"""
     from tracksusp.road import HalfRound
     from tracksusp.simulate import simulate
 
     act = ActuatorSpec((1, 2, 3, 4, 5), 2.5e3, 10.0, replaces_damper=True)
     mpc = MPC(vehicle, act, preview=3.0, horizon=25)
+    plans = []
+    plan = mpc.plan
+
+    def recording_plan(*args, **kwargs):
+        U, res = plan(*args, **kwargs)
+        plans.append(np.array(U))
+        return U, res
+
+    mpc.plan = recording_plan
     traj = simulate(
         vehicle, HalfRound(0.1, 4.0, wheel_radius=0.305), 5.0, 3.0, controller=mpc, dt=2e-3
     )
-    u = traj.stack("u_cmd")
-    assert np.max(np.abs(u)) <= act.force_limit * (1 + 1e-9)
-    assert np.max(np.abs(u)) >= 0.999 * act.force_limit
+    assert len(plans) == traj.meta["controller_calls"] == 150
+    peak = max(float(np.max(np.abs(U))) for U in plans)
+    assert act.force_limit * 0.999 <= peak <= act.force_limit * (1 + 1e-9)
+    assert mpc.stats()["force_bound_active_steps"] > 0  # the applied first move saturates too
+    assert traj.meta["controller_saturated_calls"] == 0
     assert mpc.stats()["fallbacks"] == 0
