@@ -745,7 +745,9 @@ def active_section(ctx: ReportContext) -> Section:
             f"PSD of pitch acceleration on {road} at {3.6 * speed:.0f} km/h.",
         )
     ctx.progress("  active: ride-limited speed (6 W) with LQR and MPC")
-    classes = ("E",) if ctx.quick else ("D", "E", "F")
+    classes = (
+        ("E",) if ctx.quick else ("D", "E")
+    )  # C is not ride-limited with LQR/MPC below 90 km/h
     rs = _active_ride_speeds_parallel(v, classes, ctx.quick)
     s.table(
         "active_ride_speed",
