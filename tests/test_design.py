@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import shutil
 import subprocess
 import sys
 import zipfile
@@ -183,13 +184,23 @@ def test_spring_and_damper_tables_are_validated():
 
 
 def test_m113_ships_in_the_wheel(tmp_path):
-    """tracksusp.m113() must work from an installed wheel: the design is package data."""
+    """tracksusp.m113() must work from an installed wheel: the design is package data.
+
+    The wheel is built from a copy of the sources so the working tree gets no build/ folder.
+    """
     root = Path(__file__).resolve().parents[1]
+    src = tmp_path / "src_copy"
+    shutil.copytree(
+        root / "src", src / "src", ignore=shutil.ignore_patterns("__pycache__", "*.egg-info")
+    )
+    for name in ("pyproject.toml", "README.md"):
+        shutil.copy(root / name, src / name)
+    out = tmp_path / "wheel"
     subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(tmp_path), str(root)],
+        [sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(out), str(src)],
         check=True,
     )
-    wheel = next(tmp_path.glob("tracksusp-*.whl"))
+    wheel = next(out.glob("tracksusp-*.whl"))
     with zipfile.ZipFile(wheel) as zf:
         names = zf.namelist()
         assert "tracksusp/designs/m113.toml" in names

@@ -121,11 +121,6 @@ class MonotoneTable:
         )
 
     @staticmethod
-    def parameter_count(n: int) -> int:
-        """Length of :meth:`parameters` for an ``n``-knot table."""
-        return n + 4 * (n - 1) + 4
-
-    @staticmethod
     def expression(x, params, n: int):
         """CasADi expression of an ``n``-knot table at ``x`` with symbolic ``params``.
 

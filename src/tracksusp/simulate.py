@@ -309,7 +309,7 @@ class _LinearRunner:
             grav[geo.n_dofs :] = -np.diag(hm.M)[geo.n_dofs :] * GRAVITY
         q0 = np.linalg.solve(hm.K, grav)
         s0 = -(hm.Sp @ q0)
-        C_c = geo.multiplicity * 0 + geo.per_corner(veh.stiffness)
+        C_c = geo.per_corner(veh.stiffness)
         F0 = C_c * s0
         self.static = {"q": q0, "compression": s0, "force": F0}
         if not rigid:

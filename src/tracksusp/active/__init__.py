@@ -19,7 +19,6 @@ module                             contents
 :mod:`~tracksusp.active.spec`      design-file sections ``[active]``, ``[controllers]``
 :mod:`~tracksusp.active.compare`   ``compare``: the comparison table
 :mod:`~tracksusp.active.ride_speed` ride-limited speed (6 W) with active suspension
-:mod:`~tracksusp.active.loop`      ``simulate_lti``: a closed loop on the LTI model
 =================================  ==========================================================
 """
 

@@ -25,7 +25,7 @@ from tracksusp.active.base import ActuatorSpec, Controller, Measurement
 from tracksusp.active.cost import CostMatrices, CostWeights, cost_matrices
 from tracksusp.active.model import DesignModel, design_model
 from tracksusp.active.preview import RoadPreview, preview_kind, road_preview
-from tracksusp.errors import DesignError, NumericalError, check_positive
+from tracksusp.errors import NumericalError, check_positive
 from tracksusp.vehicle import Vehicle
 
 __all__ = [
@@ -233,12 +233,3 @@ def _corner_track(model: DesignModel) -> np.ndarray:
     if len(model.dofs) == 2:
         return np.zeros(n, dtype=int)
     return np.repeat([0, 1], n // 2)
-
-
-def check_controller_vehicle(vehicle, actuator) -> None:
-    """Raise DesignError unless ``actuator`` fits ``vehicle``."""
-    for i in actuator.stations:
-        if not 1 <= i <= vehicle.n_stations:
-            raise DesignError(
-                "active.stations", i, f"a station number from 1 to {vehicle.n_stations}"
-            )

@@ -16,8 +16,6 @@ in ``"fallback_times"``).
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
 from tracksusp.active.base import ActuatorSpec, Controller, Measurement
@@ -249,10 +247,3 @@ def _corner_station(model) -> np.ndarray:
     from tracksusp.geometry import hull_geometry
 
     return hull_geometry(model.vehicle, model.dofs).station
-
-
-def timed_step(controller: MPC, m: Measurement) -> tuple[np.ndarray, float]:
-    """``controller.force(m)`` and its wall time (s): the whole step, parameters to move."""
-    t0 = time.perf_counter()
-    u = controller.force(m)
-    return u, time.perf_counter() - t0

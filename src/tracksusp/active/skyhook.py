@@ -115,11 +115,9 @@ class Skyhook(Controller):
         nq = geo.n_dofs
         n_p = nq + (geo.n_corners if wheels == "unsprung" else 0)
         self._vel = slice(n_p, n_p + nq)
-        self._n_active = 0
         self._steps = 0
 
     def reset(self) -> None:
-        self._n_active = 0
         self._steps = 0
 
     def force(self, m: Measurement) -> np.ndarray:
