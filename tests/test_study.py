@@ -386,3 +386,35 @@ def test_study_figures_draw_from_results(vehicle):
         vehicle, {"stiffness_scale": [0.5, 1.0]}, speeds=[5.0, 10.0], roads="C", executor="serial"
     )
     assert len(plot_sweep(df, "speed", "aw_driver", "stiffness_scale").axes[0].lines) == 2
+
+
+def test_real_time_domain_sweep_is_the_same_serially_on_a_pool_and_on_dask(vehicle):
+    """A nonlinear sweep over a seeded random road gives identical tables in every mode."""
+    distributed = pytest.importorskip("distributed")
+    from tracksusp.study import sweep
+
+    kwargs = dict(
+        speeds=[8.0],
+        roads=["C"],
+        domain="time",
+        duration=3.0,
+        settle=1.0,
+        model="nonlinear",
+        seed=11,
+        progress=False,
+    )
+    params = {"stiffness_scale": [0.8, 1.2]}
+    a = sweep(vehicle, params, executor="serial", **kwargs)
+    b = sweep(vehicle, params, executor="process", workers=2, **kwargs)
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        c = sweep(vehicle, params, client=client, **kwargs)
+    pd.testing.assert_frame_equal(a, b)
+    pd.testing.assert_frame_equal(a, c)
+    # the physics differs between the cases (the same road, another spring)
+    assert len(a) == 2 and a["seed"].nunique() == 1  # seeded per road: both cases see one road
+    assert a["pitch_rms"].iloc[0] != a["pitch_rms"].iloc[1]
