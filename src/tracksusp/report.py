@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import html
 import json
+import numbers
 import re
 import sys
 import time
@@ -104,10 +105,16 @@ def _fmt(value, floatfmt: str) -> str:
     return str(value)
 
 
+def _td(value, floatfmt: str) -> str:
+    numeric = isinstance(value, numbers.Number) and not isinstance(value, bool)
+    cls = " class='num'" if numeric else ""
+    return f"<td{cls}>{html.escape(_fmt(value, floatfmt))}</td>"
+
+
 def _table_html(t: Table) -> str:
     head = "".join(f"<th>{html.escape(str(c))}</th>" for c in t.frame.columns)
     rows = "".join(
-        "<tr>" + "".join(f"<td>{html.escape(_fmt(v, t.floatfmt))}</td>" for v in row) + "</tr>"
+        "<tr>" + "".join(_td(v, t.floatfmt) for v in row) + "</tr>"
         for row in t.frame.itertuples(index=False)
     )
     cap = f"<caption>{_inline(t.caption)}</caption>" if t.caption else ""
@@ -127,7 +134,7 @@ _CSS = """
 body{font-family:system-ui,-apple-system,'Segoe UI',sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}
 h1{border-bottom:2px solid #444}h2{border-bottom:1px solid #bbb;margin-top:2em}
 table{border-collapse:collapse;margin:1em 0;font-size:0.9em}caption{caption-side:top;text-align:left;font-style:italic;padding:0.3em 0}
-th,td{border:1px solid #ccc;padding:0.25em 0.6em;text-align:right}th{background:#f0f0f0}td:first-child,th:first-child{text-align:left}
+th,td{border:1px solid #ccc;padding:0.25em 0.6em;text-align:left}th{background:#f0f0f0}td.num{text-align:right}
 figure{margin:1.5em 0}figure img{max-width:100%;border:1px solid #ddd}figcaption{font-size:0.9em;color:#444}
 code{background:#f4f4f4;padding:0 0.2em}.scroll{overflow-x:auto}.csv{font-size:0.8em;margin-top:-0.8em}nav li{margin:0.1em 0}
 """
