@@ -602,15 +602,26 @@ def ride_section(ctx: ReportContext) -> Section:
         "absorbed power reaches 6 W and ISO 2631-1 a_w reaches 0.315, 0.63 and 1.0 m/s² "
         "(linear model, frequency-domain route).",
     )
-    pivot = table.pivot_table(
+    lo, hi = 3.6 * 0.5, 3.6 * 30.0
+    shown = table.assign(
+        speed_kmh=[
+            f"> {hi:.0f}"
+            if st == "not_reached"
+            else f"< {lo:.1f}"
+            if st == "exceeded"
+            else f"{sp:.1f}"
+            for st, sp in zip(table["status"], table["speed_kmh"], strict=True)
+        ]
+    )
+    pivot = shown.pivot_table(
         index="road_class", columns="criterion", values="speed_kmh", aggfunc="first"
     )
     pivot = pivot.reset_index().rename(columns={"road_class": "ISO 8608 class"})
     s.table(
         "ride_limited_speed",
         pivot,
-        "Ride-limited speed (km/h; inf = not reached below 108 km/h)",
-        floatfmt="{:.1f}",
+        f"Ride-limited speed (km/h) searched over {lo:.1f}–{hi:.0f} km/h: '> {hi:.0f}' not reached, "
+        f"'< {lo:.1f}' exceeded already at the lowest speed",
     )
     ctx.metrics["ride"] = {
         "cases": rows,
