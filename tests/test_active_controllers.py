@@ -73,3 +73,29 @@ def test_lqg_beats_passive_on_the_linear_plant(vehicle):
     s = p.t > 1.0
     rms = lambda x: float(np.sqrt(np.mean(x[s] ** 2)))  # noqa: E731
     assert rms(a["phi_acc"]) < 0.5 * rms(p["phi_acc"])
+
+
+def test_active_ride_speed_is_where_the_absorbed_power_crosses_6_w(vehicle):
+    """The LQR's ride-limited speed brackets the 6 W crossing of an independent simulation.
+
+    Rigid wheels: on the unsprung M113 (undamped wheel hop at stations 3 and 4, one-sided
+    contact) the absorbed power of a short drive is not a smooth function of speed.
+    """
+    from tracksusp.active import LQR
+    from tracksusp.active.ride_speed import active_ride_speeds
+    from tracksusp.active.spec import default_actuator
+    from tracksusp.study.ride_speed import time_domain_evaluator
+
+    lqr = LQR(vehicle, default_actuator(vehicle), preview=3.0, wheels="rigid")
+    opts = dict(duration=8.0, settle=2.0, seed=0)
+    table = active_ride_speeds(
+        vehicle, ["F"], {"lqr": lqr}, wheels="rigid", n_grid=4, xtol=0.05, **opts
+    )
+    rows = {r.controller: r for r in table.itertuples()}
+    assert rows["passive"].status == rows["lqr"].status == "found"
+    assert rows["lqr"].speed > 2 * rows["passive"].speed  # active suspension lets it drive faster
+    ev = time_domain_evaluator(lqr, model="nonlinear", wheels="rigid", dt=2e-3, **opts)
+    v = rows["lqr"].speed
+    below = ev(vehicle, "F", v - 0.15)["absorbed_power_driver"]
+    above = ev(vehicle, "F", v + 0.15)["absorbed_power_driver"]
+    assert below < 6.0 < above

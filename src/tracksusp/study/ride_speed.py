@@ -159,7 +159,12 @@ class time_domain_evaluator:  # noqa: N801 - used like a function factory
         Drive and start transient (s).
     model : {"linear", "nonlinear"}
     seed : int
-        Seed of the random road realisation (the same for every speed).
+        Seed of the random road realisation.
+    max_speed : float
+        The road is generated long enough for a drive at this speed (m/s) whatever the speed
+        evaluated, so every speed up to it meets the *same* realisation (an ISO 8608 road's
+        lines depend on its length): the metric is then a smooth function of speed and its
+        crossing is well defined. Faster speeds get a longer road.
     **sim_options
         Passed to :func:`tracksusp.simulate.simulate`.
     """
@@ -172,9 +177,11 @@ class time_domain_evaluator:  # noqa: N801 - used like a function factory
         settle=5.0,
         model="nonlinear",
         seed=0,
+        max_speed=30.0,
         **sim_options,
     ):
         self.controller = controller
+        self.max_speed = check_positive("max_speed", max_speed, "m/s")
         self.duration = check_positive("duration", duration, "s")
         self.settle = settle
         self.model = model
@@ -188,7 +195,7 @@ class time_domain_evaluator:  # noqa: N801 - used like a function factory
         from tracksusp.study.roads import build_profile
 
         sr = as_sweep_road(road) if not isinstance(road, SweepRoad) else road
-        x0, length = drive_length(vehicle, speed, self.duration)
+        x0, length = drive_length(vehicle, max(speed, self.max_speed), self.duration)
         profile = build_profile(sr, length=length, seed=self.seed)
         ctrl = self.controller
         if ctrl is not None and not hasattr(ctrl, "force") and callable(ctrl):
