@@ -764,7 +764,10 @@ def active_section(ctx: ReportContext) -> Section:
         "active_ride_speed",
         rs,
         "Ride-limited speed (6 W absorbed power at the driver over 15 s drives, to 0.5 m/s; nonlinear "
-        "plant, time domain): how much faster the vehicle may drive with LQR and MPC.",
+        "plant, time domain): how much faster the vehicle may drive with LQR and MPC. Indicative: "
+        "with unsprung wheels (one-sided contact, undamped wheel hop at the stations without "
+        "dampers) the absorbed power of a short drive is not smooth in speed, so the first "
+        "crossing found moves with drive length and road seed; the passive figures are robust.",
         floatfmt="{:.3g}",
     )
     s.figure(
