@@ -632,38 +632,10 @@ def ride_section(ctx: ReportContext) -> Section:
     return s
 
 
-def _active_ride_speed_one(vehicle, road_class: str, quick: bool):
-    from tracksusp.active.ride_speed import active_ride_speeds
-
-    return active_ride_speeds(
-        vehicle,
-        road_classes=(road_class,),
-        duration=12.0 if quick else 15.0,
-        settle=3.0,
-        n_grid=5,
-        xtol=0.5,
-    )
-
-
-def _active_ride_speeds_parallel(vehicle, classes, quick: bool) -> pd.DataFrame:
-    """Active ride-limited speeds, one road class per process (the searches are independent)."""
-    from concurrent.futures import ProcessPoolExecutor
-
-    from tracksusp.study.executors import available_workers
-
-    args = ([vehicle] * len(classes), list(classes), [quick] * len(classes))
-    workers = min(len(classes), available_workers())
-    if workers <= 1:
-        parts = list(map(_active_ride_speed_one, *args))
-    else:
-        with ProcessPoolExecutor(workers) as pool:
-            parts = list(pool.map(_active_ride_speed_one, *args))
-    return pd.concat(parts, ignore_index=True)
-
-
 def active_section(ctx: ReportContext) -> Section:
     """Section 5: passive, skyhook, LQR, LQG and MPC on the same roads and metrics."""
     from tracksusp.active.compare import comparison_table, pitch_acc_psd, run_comparison
+    from tracksusp.active.ride_speed import active_ride_speeds
     from tracksusp.active.spec import controllers_for
     from tracksusp.plots.active import (
         plot_pitch_acc_history,
@@ -759,7 +731,15 @@ def active_section(ctx: ReportContext) -> Section:
     classes = (
         ("E",) if ctx.quick else ("D", "E")
     )  # C is not ride-limited with LQR/MPC below 90 km/h
-    rs = _active_ride_speeds_parallel(v, classes, ctx.quick)
+    rs = active_ride_speeds(
+        v,
+        road_classes=classes,
+        duration=12.0 if ctx.quick else 15.0,
+        settle=3.0,
+        n_grid=5,
+        xtol=0.5,
+        executor="process",  # one class per core: the searches are independent
+    )
     s.table(
         "active_ride_speed",
         rs,

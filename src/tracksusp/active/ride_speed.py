@@ -49,6 +49,8 @@ def active_ride_speeds(
     xtol: float = 0.05,
     seed: int = 0,
     dt: float = 2.0e-3,
+    executor: str | None = "serial",
+    workers: int | None = None,
 ) -> pd.DataFrame:
     """Ride-limited speed (absorbed power = ``limit`` at the driver) per road class and controller.
 
@@ -77,6 +79,10 @@ def active_ride_speeds(
         Speed tolerance (m/s).
     seed : int
         Road realisation.
+    executor, workers
+        Where the per-class searches run (:func:`tracksusp.study.executors.run_map`):
+        ``"serial"`` (default) or ``"process"`` (one road class per task; the controllers are
+        then built in the workers from names, or pickled when given as objects).
 
     Returns
     -------
@@ -85,46 +91,74 @@ def active_ride_speeds(
         (``found``/``not_reached``/``exceeded``) and ``speed_gain`` (speed over the passive
         vehicle's on the same class; ``inf`` when the active vehicle never reaches the limit).
     """
-    from tracksusp.study.ride_speed import Criterion, ride_limited_speed, time_domain_evaluator
+    from tracksusp.study.executors import run_map
+    from tracksusp.study.ride_speed import Criterion
 
     vehicle = _vehicle(design_or_vehicle)
-    wheels = wheels or default_wheels(vehicle)
     limit = check_positive("limit", limit, "W")
-    ctrls = _controllers(vehicle, controllers)
+    _controllers(vehicle, controllers)  # validate the names here, not in a worker
     classes = [str(c).upper() for c in road_classes]
     for c in classes:
         if c not in tuple("ABCDEFGH"):
             raise DesignError("road_classes", c, "ISO 8608 classes 'A'..'H'")
-    crit = Criterion("absorbed_power", limit)
-    rows = []
-    for cls in classes:
-        passive_speed = math.nan
-        for name, c in ctrls.items():
-            ctrl = None if isinstance(c, Passive) else c
-            ev = time_domain_evaluator(
-                ctrl,
-                duration=duration,
-                settle=settle,
-                model=model,
-                seed=seed,
-                wheels=wheels,
-                dt=dt,
-            )
-            r = ride_limited_speed(
-                vehicle, cls, crit, speed_range=speed_range, n_grid=n_grid, xtol=xtol, evaluate=ev
-            )
-            if name == "passive":
-                passive_speed = r.speed
-            gain = r.speed / passive_speed if passive_speed and passive_speed > 0 else math.nan
-            rows.append(
-                {
-                    "road_class": cls,
-                    "controller": name,
-                    "criterion": crit.label,
-                    "speed": r.speed,
-                    "speed_kmh": r.speed_kmh,
-                    "status": r.status,
-                    "speed_gain": gain,
-                }
-            )
+    opts = dict(
+        criterion=Criterion("absorbed_power", limit),
+        duration=duration,
+        settle=settle,
+        model=model,
+        wheels=wheels or default_wheels(vehicle),
+        speed_range=speed_range,
+        n_grid=n_grid,
+        xtol=xtol,
+        seed=seed,
+        dt=dt,
+    )
+    jobs = [(vehicle, cls, controllers, opts) for cls in classes]
+    done = dict(run_map(_class_rows, jobs, executor=executor, workers=workers, chunksize=1))
+    rows = [row for k in range(len(jobs)) for row in done[k]]
     return pd.DataFrame(rows, columns=list(RIDE_SPEED_COLUMNS))
+
+
+def _class_rows(job) -> list[dict]:
+    """Rows of :func:`active_ride_speeds` for one road class (a picklable work item)."""
+    from tracksusp.study.ride_speed import ride_limited_speed, time_domain_evaluator
+
+    vehicle, cls, controllers, o = job
+    crit = o["criterion"]
+    rows = []
+    passive_speed = math.nan
+    for name, c in _controllers(vehicle, controllers).items():
+        ctrl = None if isinstance(c, Passive) else c
+        ev = time_domain_evaluator(
+            ctrl,
+            duration=o["duration"],
+            settle=o["settle"],
+            model=o["model"],
+            seed=o["seed"],
+            wheels=o["wheels"],
+            dt=o["dt"],
+        )
+        r = ride_limited_speed(
+            vehicle,
+            cls,
+            crit,
+            speed_range=o["speed_range"],
+            n_grid=o["n_grid"],
+            xtol=o["xtol"],
+            evaluate=ev,
+        )
+        if name == "passive":
+            passive_speed = r.speed
+        gain = r.speed / passive_speed if passive_speed and passive_speed > 0 else math.nan
+        rows.append(
+            {
+                "road_class": cls,
+                "controller": name,
+                "criterion": crit.label,
+                "speed": r.speed,
+                "speed_kmh": r.speed_kmh,
+                "status": r.status,
+                "speed_gain": gain,
+            }
+        )
+    return rows
