@@ -225,7 +225,7 @@ def paper_section(ctx: ReportContext) -> Section:
                 "f_d_hz": m.damped_frequency_hz,
                 "zeta": m.damping_ratio,
             }
-            for m in modes(v)
+            for m in mm.values()
         },
         "decrement_to_mu": {str(d): analytic.damping_from_decrement(v, d) for d in deltas},
         "decrement_of_design": d_now,
