@@ -362,13 +362,22 @@ def loads_design(text: str, source: str = "<string>", base_dir: Path | None = No
         raise
 
 
+#: A design name: safe as a folder name and as a python-control system name.
+_DESIGN_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]{0,63}")
+
+
 def _from_document(doc: dict, base_dir: Path) -> Vehicle:
     _no_unknown(doc, _TOP_KEYS, "")
     meta = _table(doc, "design", "", required=False) or {}
     _no_unknown(meta, {"name", "description"}, "design")
     name = meta.get("name", "unnamed")
-    if not isinstance(name, str) or not name:
-        raise DesignError("design.name", name, "a non-empty string")
+    if not isinstance(name, str) or not _DESIGN_NAME.fullmatch(name):
+        raise DesignError(
+            "design.name",
+            name,
+            "1-64 letters, digits, '_' or '-', starting with a letter or digit "
+            "(it names the report folder and the python-control systems)",
+        )
     description = meta.get("description", "")
     if not isinstance(description, str):
         raise DesignError("design.description", description, "a string")

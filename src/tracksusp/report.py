@@ -30,7 +30,7 @@ from matplotlib.figure import Figure  # noqa: E402
 
 from tracksusp import __version__  # noqa: E402
 from tracksusp.commands._common import to_jsonable  # noqa: E402
-from tracksusp.fileio import atomic_directory  # noqa: E402
+from tracksusp.fileio import atomic_directory, check_output_folder  # noqa: E402
 from tracksusp.vehicle import Vehicle  # noqa: E402
 
 __all__ = ["Section", "Text", "Table", "FigureBlock", "ReportContext", "build_report"]
@@ -189,6 +189,7 @@ def build_report(
     quick: bool = False,
     progress: Callable[[str], None] | None = _default_progress,
     sections: list[str] | None = None,
+    force: bool = False,
 ) -> dict:
     """Build the design report of ``vehicle`` into ``out_dir``.
 
@@ -204,6 +205,9 @@ def build_report(
     sections : list of str, optional
         Names of the section builders to run (default: all, see
         :data:`tracksusp.report_sections.SECTIONS`).
+    force : bool
+        Replace ``out_dir`` even when it is a non-empty folder that is not a tracksusp output.
+        A file is never replaced. Checked before anything is computed.
 
     Returns
     -------
@@ -212,6 +216,7 @@ def build_report(
     """
     from tracksusp.report_sections import SECTIONS
 
+    out_dir = check_output_folder(out_dir, force=force, field="output")
     t0 = time.perf_counter()
     ctx = ReportContext(vehicle, quick=quick, progress=progress or (lambda m: None))
     names = list(SECTIONS) if sections is None else sections
@@ -222,7 +227,7 @@ def build_report(
         built.append(SECTIONS[name](ctx))
         ctx.progress(f"section {name} done in {time.perf_counter() - ts:.1f} s")
     out_dir = Path(out_dir)
-    with atomic_directory(out_dir) as tmp:
+    with atomic_directory(out_dir, force=force) as tmp:
         (tmp / "figures").mkdir()
         (tmp / "data").mkdir()
         n_fig = 0

@@ -5,6 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from tracksusp.commands._common import add_command, add_design_argument, load_vehicle, print_json
+from tracksusp.errors import DesignError
+from tracksusp.fileio import check_output_folder, safe_folder_name
 
 EXAMPLES = """  tracksusp report                          bundled M113 -> reports/m113/
   tracksusp report designs/m113_soft.toml -o /tmp/soft
@@ -26,7 +28,13 @@ def register(sub) -> None:
         "--output",
         default=None,
         metavar="DIR",
-        help="report folder (default: reports/<design name>/)",
+        help="report folder (default: reports/<design name>/); an existing folder is replaced "
+        "only if it is a previous tracksusp output (or with --force); a file never",
+    )
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="replace --output even if it is a non-empty folder that tracksusp did not write",
     )
     p.add_argument("--quick", action="store_true", help="coarser grids and shorter simulations")
     p.add_argument("--json", action="store_true", help="print metrics.json to stdout as well")
@@ -36,8 +44,11 @@ def run(args) -> int:
     from tracksusp.report import build_report
 
     vehicle = load_vehicle(args)
-    out = Path(args.output) if args.output else Path("reports") / vehicle.name
-    metrics = build_report(vehicle, out, quick=args.quick)
+    if args.output is not None and not str(args.output).strip():
+        raise DesignError("--output", args.output, "a folder name")
+    out = Path(args.output) if args.output else Path("reports") / safe_folder_name(vehicle.name)
+    check_output_folder(out, force=args.force, field="--output")
+    metrics = build_report(vehicle, out, quick=args.quick, force=args.force)
     if args.json:
         print_json(metrics)
     else:

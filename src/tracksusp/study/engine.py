@@ -16,7 +16,9 @@ metrics; the sweep goes on.
 
 from __future__ import annotations
 
+import csv
 import hashlib
+import io
 import itertools
 import json
 import math
@@ -35,7 +37,15 @@ from tracksusp.errors import DesignError, NumericalError
 from tracksusp.fileio import atomic_path
 from tracksusp.study.executors import run_map
 
-__all__ = ["Case", "make_cases", "case_seed", "run_cases", "SweepInterrupted", "write_csv"]
+__all__ = [
+    "Case",
+    "make_cases",
+    "case_seed",
+    "run_cases",
+    "SweepInterrupted",
+    "sweep_id",
+    "write_csv",
+]
 
 
 @dataclass(frozen=True)
@@ -159,7 +169,7 @@ class _Guarded:
         return out
 
 
-def _row(case: Case, result: dict) -> dict:
+def _row(case: Case, result: dict, sweep: str) -> dict:
     row: dict[str, Any] = {"case": case.index}
     for k, v in case.values.items():
         row[k] = _cell(v)
@@ -168,6 +178,7 @@ def _row(case: Case, result: dict) -> dict:
     row["seed"] = case.seed
     row["key"] = case.key
     row.update(result)
+    row["sweep"] = sweep
     return row
 
 
@@ -183,9 +194,9 @@ def _frame(rows: dict[int, dict], columns_hint: list[str] | None = None) -> pd.D
     if not rows:
         return pd.DataFrame(columns=columns_hint or ["case"])
     df = pd.DataFrame([rows[i] for i in sorted(rows)])
-    if "error" in df.columns:
-        cols = [c for c in df.columns if c != "error"] + ["error"]
-        df = df[cols]
+    tail = [c for c in ("error", "sweep") if c in df.columns]
+    if tail:
+        df = df[[c for c in df.columns if c not in tail] + tail]
     return df.reset_index(drop=True)
 
 
@@ -196,20 +207,74 @@ def write_csv(df: pd.DataFrame, path: str | os.PathLike) -> Path:
     return Path(path)
 
 
+def sweep_id(cases: Sequence[Case]) -> str:
+    """The sweep's identity: a hash of every case key (values, seeds and settings).
+
+    Written in the ``sweep`` column of every row, so ``resume`` can tell a CSV of this sweep
+    from another sweep's.
+    """
+    text = "\n".join(sorted(c.key for c in cases))
+    return hashlib.sha1(text.encode()).hexdigest()[:16]
+
+
+def _read_complete_rows(path: Path) -> tuple[list[str], list[dict]]:
+    """Header and the complete rows of a sweep CSV; a row cut by a kill is left out.
+
+    A row is complete when it has as many fields as the header and its line ended with a
+    newline (:func:`write_csv` always ends the file with one).
+    """
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise DesignError("resume", str(path), "a CSV written by a tracksusp sweep") from None
+    if not text.strip():
+        return [], []
+    lines = text.splitlines(keepends=True)
+    if not lines[-1].endswith("\n"):
+        lines = lines[:-1]  # the last line was cut mid-write
+    reader = csv.reader(io.StringIO("".join(lines)))
+    try:
+        header = next(reader)
+        records = [r for r in reader]
+    except (StopIteration, csv.Error):
+        raise DesignError("resume", str(path), "a CSV written by a tracksusp sweep") from None
+    rows = [dict(zip(header, r, strict=True)) for r in records if len(r) == len(header)]
+    return header, rows
+
+
 def _resume_rows(path: Path, cases: list[Case]) -> dict[int, dict]:
+    """Finished rows of ``path`` that belong to this sweep, by case index.
+
+    Refuses (before anything is computed or written) a CSV of another sweep or of another
+    program, so ``--resume`` never overwrites results it cannot reuse.
+    """
     if not path.exists():
         return {}
-    try:
-        old = pd.read_csv(path)
-    except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError):
-        raise DesignError("resume", str(path), "a CSV written by a tracksusp sweep") from None
-    if "key" not in old.columns:
+    header, records = _read_complete_rows(path)
+    if not header:
+        return {}
+    if "key" not in header or "sweep" not in header:
         raise DesignError(
-            "resume", str(path), "a CSV written by a tracksusp sweep (no 'key' column)"
+            "resume",
+            str(path),
+            "a CSV written by this tracksusp sweep (it has no 'key'/'sweep' columns; "
+            "nothing was changed)",
         )
+    ours = sweep_id(cases)
+    theirs = {r["sweep"] for r in records if r["sweep"] != ours}
+    if theirs:
+        raise DesignError(
+            "resume",
+            str(path),
+            f"a CSV of this sweep (sweep {ours}); it holds sweep {sorted(theirs)[0]} "
+            "(other parameters, speeds, roads or seed); nothing was changed",
+        )
+    if not records:
+        return {}
+    typed = pd.read_csv(_io_text(header, records), keep_default_na=True)
     by_key = {c.key: c for c in cases}
     rows: dict[int, dict] = {}
-    for rec in old.to_dict("records"):
+    for rec in typed.to_dict("records"):
         case = by_key.get(str(rec.get("key")))
         if case is None:
             continue
@@ -224,6 +289,16 @@ def _resume_rows(path: Path, cases: list[Case]) -> dict[int, dict]:
         }
         rows[case.index] = rec
     return rows
+
+
+def _io_text(header: list[str], records: list[dict]):
+    """The complete rows back as an in-memory CSV (for pandas' type inference)."""
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=header)
+    w.writeheader()
+    w.writerows(records)
+    buf.seek(0)
+    return buf
 
 
 def _progress_bar(progress, total: int, desc: str):
@@ -267,8 +342,9 @@ def run_cases(
         CSV file the finished rows are written to as the sweep runs (atomically, at most every
         ``checkpoint`` seconds, and at the end or on an interrupt).
     resume : bool
-        Reuse the rows of ``out`` whose case key matches a case of this sweep (failed cases are
-        recomputed).
+        Reuse the finished rows of ``out`` (failed cases and rows cut by a kill are
+        recomputed). ``out`` must be a CSV of this very sweep (its ``sweep`` column equals
+        :func:`sweep_id`), else a :class:`DesignError` is raised before anything runs.
     checkpoint : float
         Seconds between CSV checkpoints.
 
@@ -276,7 +352,7 @@ def run_cases(
     -------
     pandas.DataFrame
         One row per case in case order: ``case``, the axis columns, ``seed``, ``key``, the
-        metrics, and ``error`` (only when some case failed).
+        metrics, ``error`` (only when some case failed) and ``sweep`` (:func:`sweep_id`).
 
     Raises
     ------
@@ -286,6 +362,9 @@ def run_cases(
     cases = list(cases)
     path = Path(out) if out is not None else None
     rows: dict[int, dict] = {}
+    sid = sweep_id(cases)
+    if path is not None and path.is_dir():
+        raise DesignError("out", str(path), "a CSV file name (this path is a folder)")
     if resume:
         if path is None:
             raise DesignError("resume", resume, "an output file (out=) to resume from")
@@ -300,7 +379,7 @@ def run_cases(
             guarded, todo, executor=executor, workers=workers, client=client, chunksize=chunksize
         ):
             case = todo[pos]
-            rows[case.index] = _row(case, result)
+            rows[case.index] = _row(case, result, sid)
             bar.update(1)
             if path is not None and time.monotonic() - last > checkpoint:
                 write_csv(_frame(rows), path)
