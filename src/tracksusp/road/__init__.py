@@ -59,6 +59,7 @@ from tracksusp.road.iso8608 import (
     ISO8608_WAVINESS,
     Iso8608Road,
     iso8608_gd,
+    iso8608_psd,
 )
 from tracksusp.road.measured import MeasuredProfile
 from tracksusp.road.obstacles import HalfRound, Pothole, Ramp, Step, TrapezoidalBump
@@ -88,6 +89,7 @@ __all__ = [
     "road_from_table",
     "parse_roads_section",
     "iso8608_gd",
+    "iso8608_psd",
     "ISO8608_CLASSES",
     "ISO8608_CLASS_LIMITS",
     "ISO8608_N0",

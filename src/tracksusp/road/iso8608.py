@@ -70,6 +70,35 @@ def iso8608_gd(road_class: str) -> float:
     return ISO8608_CLASSES[_road_class("road_class", road_class)]
 
 
+def iso8608_psd(n: Any, gd_n0: float, waviness: float = 2.0, band=None) -> Any:
+    """The ISO 8608 displacement PSD law ``G_d(n) = G_d(n0)·(n/n0)^-w`` (m³), 0 outside ``band``.
+
+    The one implementation of the law: :meth:`Iso8608Road.psd`, the spectral ride route and the
+    sweep road cases all call it.
+
+    Parameters
+    ----------
+    n : float or array_like
+        Spatial frequency (cycles/m).
+    gd_n0 : float
+        ``G_d(n0)`` at ``n0 = 0.1`` cycles/m (m³).
+    waviness : float
+        w (2 for the standard's classes).
+    band : (float, float), optional
+        ``(n_min, n_max)`` (cycles/m); default :data:`ISO8608_BAND`.
+
+    Returns
+    -------
+    float or numpy.ndarray, same shape as ``n``
+    """
+    n_min, n_max = ISO8608_BAND if band is None else band
+    arr = np.asarray(n, dtype=float)
+    inside = (arr >= n_min) & (arr <= n_max)
+    safe = np.where(inside, arr, ISO8608_N0)
+    out = np.where(inside, gd_n0 * (safe / ISO8608_N0) ** (-waviness), 0.0)
+    return out[()] if out.ndim == 0 else out
+
+
 def _road_class(name: str, value: Any) -> str:
     if isinstance(value, str) and value.upper() in ISO8608_CLASSES:
         return value.upper()
@@ -338,12 +367,7 @@ class Iso8608Road(Profile):
         float or numpy.ndarray, same shape as ``n``
             ``G_d(n0)·(n/n0)^-w`` inside the band, 0 outside it.
         """
-        arr = np.asarray(n, dtype=float)
-        n_min, n_max = self.band
-        inside = (arr >= n_min) & (arr <= n_max)
-        safe = np.where(inside, arr, ISO8608_N0)
-        out = np.where(inside, self.gd * (safe / ISO8608_N0) ** (-self.waviness), 0.0)
-        return out[()] if out.ndim == 0 else out
+        return iso8608_psd(n, self.gd, self.waviness, self.band)
 
     def variance(self) -> float:
         """``∫ G_d(n) dn`` over the band (m²), in closed form.
