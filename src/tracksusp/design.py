@@ -22,6 +22,8 @@ from pathlib import Path
 from typing import Any
 
 from tracksusp.errors import DesignError
+from tracksusp.running_gear import ArmMasses, arm_vehicle
+from tracksusp.torsion_arm import Shock, TorsionArm
 from tracksusp.vehicle import CrewPoint, Damper, Station, Vehicle
 
 __all__ = ["load_design", "loads_design", "m113", "bundled_designs", "design_path"]
@@ -46,12 +48,15 @@ _VEHICLE_KEYS = {
     "dampers",
     "spring",
     "crew",
+    "wheel_radius",
+    "arm",
 }
 _STATION_KEYS = {
     "x",
     "stiffness",
     "unsprung_mass",
     "contact_stiffness",
+    "contact_damping",
     "jounce_travel",
     "rebound_travel",
 }
@@ -166,7 +171,12 @@ def _parse_vehicle(doc: dict, name: str) -> Vehicle:
     if len(raw_stations) < 2:
         raise DesignError("vehicle.stations", len(raw_stations), "at least two stations")
 
+    arm_table = _table(veh, "arm", "vehicle", required=False)
     spring = _table(veh, "spring", "vehicle", required=False)
+    if arm_table is not None and spring is not None:
+        raise DesignError(
+            "vehicle.spring", "...", "no [vehicle.spring] with [vehicle.arm] (derived from the arm)"
+        )
     spring_defl = spring_force = None
     if spring is not None:
         _no_unknown(spring, {"deflection", "force"}, "vehicle.spring")
@@ -198,7 +208,16 @@ def _parse_vehicle(doc: dict, name: str) -> Vehicle:
         def src(key, path=path, raw=raw):
             return path if key in raw else "vehicle.station_defaults"
 
-        stiffness = _number(merged, "stiffness", src("stiffness"), minimum=0.0, unit="N/m")
+        if arm_table is not None:
+            if "stiffness" in merged:
+                raise DesignError(
+                    f"{src('stiffness')}.stiffness",
+                    merged["stiffness"],
+                    "no stiffness: with [vehicle.arm] the wheel rate is derived from the arm",
+                )
+            stiffness = 1.0  # placeholder, derived from the arm below
+        else:
+            stiffness = _number(merged, "stiffness", src("stiffness"), minimum=0.0, unit="N/m")
         stations.append(
             Station(
                 x=x,
@@ -221,6 +240,15 @@ def _parse_vehicle(doc: dict, name: str) -> Vehicle:
                     strict=False,
                     default=0.0,
                     unit="N/m",
+                ),
+                contact_damping=_number(
+                    merged,
+                    "contact_damping",
+                    src("contact_damping"),
+                    minimum=0.0,
+                    strict=False,
+                    default=0.0,
+                    unit="N·s/m",
                 ),
                 jounce_travel=_number(
                     merged,
@@ -250,7 +278,14 @@ def _parse_vehicle(doc: dict, name: str) -> Vehicle:
 
     dampers = _table(veh, "dampers", "vehicle", required=False)
     if dampers is not None:
+        if arm_table is not None:
+            raise DesignError(
+                "vehicle.dampers", "...", "no [vehicle.dampers] with [vehicle.arm] (use arm.shock)"
+            )
         stations = _apply_dampers(dampers, stations)
+    wheel_radius = _number(
+        veh, "wheel_radius", "vehicle", minimum=0.0, strict=False, default=0.0, unit="m"
+    )
 
     crew = []
     raw_crew = veh.get("crew", [])
@@ -274,7 +309,7 @@ def _parse_vehicle(doc: dict, name: str) -> Vehicle:
                 _number(raw, "z", path, default=0.0, unit="m"),
             )
         )
-    return Vehicle(
+    vehicle = Vehicle(
         name=name,
         sprung_mass=mass,
         pitch_inertia=jy,
@@ -282,7 +317,94 @@ def _parse_vehicle(doc: dict, name: str) -> Vehicle:
         track_width=width,
         stations=tuple(stations),
         crew=tuple(crew),
+        wheel_radius=wheel_radius,
     )
+    if arm_table is not None:
+        arm, shock_stations, masses = _parse_arm(arm_table, "vehicle.arm", len(stations))
+        vehicle, derived = arm_vehicle(vehicle, arm, shock_stations, masses)
+        vehicle = Vehicle(**{**vehicle.__dict__, "extras": {"running_gear": derived}})
+    return vehicle
+
+
+_ARM_KEYS = {
+    "pivot",
+    "torsion_rate",
+    "preload",
+    "torsion_damping",
+    "stop_angles_deg",
+    "stop_rate",
+    "wheel_mass",
+    "arm_mass",
+    "arm_inertia",
+    "arm_com",
+    "shock",
+}
+_SHOCK_KEYS = {"stations", "arm_point", "hull_point", "extension", "compression", "clip_velocity"}
+
+
+def _point(table: dict, key: str, path: str, required: bool = True) -> tuple[float, float] | None:
+    if key not in table:
+        if required:
+            raise DesignError(f"{path}.{key}", None, "a point [x, z] in m (missing key)")
+        return None
+    value = table[key]
+    if not isinstance(value, list) or len(value) != 2:
+        raise DesignError(f"{path}.{key}", value, "a point [x, z] in m")
+    return _number_list(table, key, path, unit="m")  # type: ignore[return-value]
+
+
+def _parse_arm(table: dict, path: str, n_stations: int):
+    """``[vehicle.arm]``: the torsion arm of every station and its shock (see design-files.md)."""
+    _no_unknown(table, _ARM_KEYS, path)
+    pivot = _point(table, "pivot", path)
+    stops = None
+    if "stop_angles_deg" in table:
+        lo, hi = _number_list(table, "stop_angles_deg", path, unit="deg")[:2]
+        stops = (math.radians(lo), math.radians(hi))
+    shock = None
+    shock_stations: tuple[int, ...] = ()
+    sh = _table(table, "shock", path, required=False)
+    if sh is not None:
+        sp = f"{path}.shock"
+        _no_unknown(sh, _SHOCK_KEYS, sp)
+        where = sh.get("stations")
+        if (
+            not isinstance(where, list)
+            or not where
+            or not all(
+                isinstance(i, int) and not isinstance(i, bool) and 1 <= i <= n_stations
+                for i in where
+            )
+        ):
+            raise DesignError(f"{sp}.stations", where, f"station numbers from 1 to {n_stations}")
+        shock_stations = tuple(where)
+        shock = Shock(
+            _point(sh, "arm_point", sp) if "hull_point" in sh else (0.0, 0.0),
+            _point(sh, "hull_point", sp, required=False),
+            _number(sh, "extension", sp, minimum=0.0, strict=False, unit="N·s/m"),
+            _number(sh, "compression", sp, minimum=0.0, strict=False, unit="N·s/m"),
+            _number(sh, "clip_velocity", sp, minimum=0.0, default=math.inf, unit="m/s"),
+        )
+    arm = TorsionArm(
+        pivot,
+        _number(table, "torsion_rate", path, minimum=0.0, unit="N·m/rad"),
+        _number(table, "preload", path, default=0.0, unit="N·m"),
+        _number(table, "torsion_damping", path, minimum=0.0, strict=False, default=0.0,
+                unit="N·m·s/rad"),
+        shock,
+        stops,
+        _number(table, "stop_rate", path, minimum=0.0, strict=False, default=0.0, unit="N·m/rad"),
+    )  # fmt: skip
+    masses = None
+    if "wheel_mass" in table:
+        masses = ArmMasses(
+            _number(table, "wheel_mass", path, minimum=0.0, unit="kg"),
+            _number(table, "arm_mass", path, minimum=0.0, strict=False, default=0.0, unit="kg"),
+            _number(table, "arm_inertia", path, minimum=0.0, strict=False, default=0.0,
+                    unit="kg·m²"),
+            _point(table, "arm_com", path, required=False) or pivot,
+        )  # fmt: skip
+    return arm, shock_stations, masses
 
 
 def _apply_dampers(dampers: dict, stations: list[Station]) -> list[Station]:
@@ -383,7 +505,7 @@ def _from_document(doc: dict, base_dir: Path) -> Vehicle:
         raise DesignError("design.description", description, "a string")
     vehicle = _parse_vehicle(doc, name)
 
-    extras: dict[str, Any] = {"description": description}
+    extras: dict[str, Any] = {"description": description, **vehicle.extras}
     assumptions = doc.get("assumptions", {})
     if not isinstance(assumptions, dict) or not all(
         isinstance(v, str) for v in assumptions.values()

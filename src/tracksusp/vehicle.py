@@ -79,6 +79,10 @@ class Station:
     contact_stiffness : float
         Vertical stiffness between road wheel and ground through the track (N/m), per side;
         used by ``wheels="unsprung"``.
+    contact_damping : float
+        Vertical damping between road wheel and ground (rubber tyre and track pad), per side
+        (N·s/m); used by ``wheels="unsprung"``. It damps the wheel-hop modes of stations without
+        a shock absorber.
     jounce_travel : float
         Wheel travel from static equilibrium to the bump stop, in compression (m, > 0).
     rebound_travel : float
@@ -87,6 +91,9 @@ class Station:
         Measured suspension characteristic: spring compression from the unloaded position (m)
         → vertical wheel force (N), monotone. The nonlinear plant interpolates it with a
         monotone (PCHIP) spline; the linear models use ``stiffness``.
+    stop_stiffness : float
+        Initial rate of this station's bump and rebound stops (N/m, per side); None: the
+        plant's default (an assumption, see :mod:`tracksusp.characteristics`).
     """
 
     x: float
@@ -94,10 +101,12 @@ class Station:
     damper: Damper | None = None
     unsprung_mass: float = 0.0
     contact_stiffness: float = 0.0
+    contact_damping: float = 0.0
     jounce_travel: float = float("inf")
     rebound_travel: float = float("inf")
     spring_deflection: tuple[float, ...] | None = None
     spring_force: tuple[float, ...] | None = None
+    stop_stiffness: float | None = None
 
     @property
     def damping(self) -> float:
@@ -148,6 +157,9 @@ class Vehicle:
         Road-wheel stations, front (station 1) to rear.
     crew : tuple of CrewPoint
         Crew points; the first named ``driver`` is used for driver metrics.
+    wheel_radius : float
+        Road-wheel radius r (m); 0 for a point follower. The time route drives the wheels on
+        the road's envelope for this radius (:mod:`tracksusp.road.envelope`).
     extras : dict
         The design file's other sections, already validated by their owners
         (``roads``, ``active``, ``controllers``, ...), and ``assumptions`` / ``sources`` text.
@@ -160,6 +172,7 @@ class Vehicle:
     track_width: float
     stations: tuple[Station, ...]
     crew: tuple[CrewPoint, ...] = ()
+    wheel_radius: float = 0.0
     extras: dict[str, Any] = field(default_factory=dict, compare=False, hash=False)
 
     def __post_init__(self):
@@ -167,6 +180,7 @@ class Vehicle:
         check_positive("pitch_inertia", self.pitch_inertia, "kg·m²")
         check_positive("roll_inertia", self.roll_inertia, "kg·m²")
         check_positive("track_width", self.track_width, "m")
+        check_nonnegative("wheel_radius", self.wheel_radius, "m")
         if len(self.stations) < 2:
             raise DesignError("stations", len(self.stations), "at least two stations")
         xs = [s.x for s in self.stations]
@@ -175,6 +189,7 @@ class Vehicle:
         for i, s in enumerate(self.stations, start=1):
             check_positive(f"stations[{i}].stiffness", s.stiffness, "N/m")
             check_nonnegative(f"stations[{i}].unsprung_mass", s.unsprung_mass, "kg")
+            check_nonnegative(f"stations[{i}].contact_damping", s.contact_damping, "N·s/m")
             if s.damper is not None:
                 check_nonnegative(f"stations[{i}].damper.compression", s.damper.compression)
                 check_nonnegative(f"stations[{i}].damper.rebound", s.damper.rebound)
