@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from tracksusp.design import load_design, loads_design, design_path
+from tracksusp.design import design_path, load_design, loads_design
 from tracksusp.errors import DesignError
 from tracksusp.linear import linear_model
 from tracksusp.vehicle import GRAVITY
