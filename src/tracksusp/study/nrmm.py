@@ -1,0 +1,334 @@
+"""The NRMM ride and shock tests of a tracked vehicle on measured terrain.
+
+The two classic tests of the NATO Reference Mobility Model for tracked vehicles, on the
+OpenCRG courses of ``../shared/terrain`` (Keweenaw Research Center ride courses and
+half-round obstacles, from Project Chrono):
+
+* **ride-limited speed**: on each RMS course, the lowest speed at which the driver's
+  absorbed power over the undulated section (u = 100 m to 404.8 m) reaches 6 W; charted
+  against the course's RMS roughness;
+* **shock-limited speed**: over each half-round, the lowest speed at which the driver's peak
+  vertical acceleration, low-passed at 30 Hz, reaches 2.5 g; charted against the obstacle
+  height.
+
+Both are :func:`tracksusp.study.limits.first_crossing` of a simulated metric against speed
+(the one definition of a limiting speed), searched to ``tol`` (0.25 km/h by default). The
+drives use the nonlinear model with the road wheels on the wheel envelope of the course
+(:func:`tracksusp.road.envelope.wheel_envelope`, computed once per course) and, when the
+design has road-wheel masses, unsprung wheels.
+
+A drive starts with the front road wheel ``LEAD_IN`` m before the section (obstacle) on the
+flat lead-in, so the start transient is over before the metric is taken.
+"""
+
+from __future__ import annotations
+
+import functools
+import importlib.resources
+import math
+import os
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy.signal import butter, sosfilt
+
+from tracksusp.errors import DesignError, check_positive
+from tracksusp.metrics import absorbed_power
+from tracksusp.road.crg import CrgRoad
+from tracksusp.road.envelope import wheel_envelope
+from tracksusp.study.executors import run_map
+from tracksusp.study.limits import SpeedLimit, first_crossing
+from tracksusp.vehicle import GRAVITY, Vehicle
+
+try:  # the time-domain engine (kept importable while the simulation package moves)
+    from tracksusp.sim import simulate as _simulate
+except ImportError:  # pragma: no cover - before the sim/ package
+    from tracksusp.simulate import simulate as _simulate
+
+__all__ = [
+    "RIDE_LIMIT_W",
+    "SHOCK_LIMIT_G",
+    "SHOCK_FILTER_HZ",
+    "NrmmCourse",
+    "NrmmResult",
+    "terrain_courses",
+    "default_terrain_folder",
+    "ride_course_power",
+    "obstacle_shock",
+    "nrmm",
+]
+
+#: The NRMM ride limit: 6 W absorbed power at the driver.
+RIDE_LIMIT_W = 6.0
+#: The NRMM shock limit: 2.5 g peak vertical acceleration at the driver.
+SHOCK_LIMIT_G = 2.5
+#: Low-pass corner applied to the driver's acceleration before the shock peak (Hz).
+SHOCK_FILTER_HZ = 30.0
+#: The undulated section of the KRC ride courses (m of the reference line).
+RIDE_SECTION = (100.0, 404.8)
+#: Flat road ahead of the front wheel at the start of a drive (m).
+LEAD_IN = 5.0
+INCH = 0.0254
+
+
+@dataclass(frozen=True)
+class NrmmCourse:
+    """One course of the NRMM tests.
+
+    Attributes
+    ----------
+    name : str
+        File stem (``detrended_rms_course_2in``, ``halfround_8in``).
+    kind : {"ride", "shock"}
+    path : pathlib.Path
+    size : float
+        RMS roughness of the ride section (m, measured on the file) or the obstacle height (m).
+    section : (float, float)
+        Road positions of the undulated section / the obstacle (m).
+    """
+
+    name: str
+    kind: str
+    path: Path
+    size: float
+    section: tuple[float, float]
+    road: CrgRoad = field(repr=False, compare=False)
+
+
+def default_terrain_folder() -> Path:
+    """Where the NRMM terrain files are: ``$TRACKSUSP_TERRAIN``, the copy shipped with the
+    package (``tracksusp/terrain``), or ``../shared/terrain`` beside the working folder."""
+    env = os.environ.get("TRACKSUSP_TERRAIN")
+    if env:
+        return Path(env)
+    packaged = Path(str(importlib.resources.files("tracksusp") / "terrain"))
+    if packaged.is_dir() and any(packaged.glob("*.crg")):
+        return packaged
+    return Path.cwd().parent / "shared" / "terrain"
+
+
+def terrain_courses(folder: str | os.PathLike | None = None) -> list[NrmmCourse]:
+    """Every ride course (``*rms_course_*.crg``) and half-round (``halfround_*.crg``) in
+    ``folder`` (default :func:`default_terrain_folder`), ride courses first, by size."""
+    folder = Path(folder) if folder is not None else default_terrain_folder()
+    if not folder.is_dir():
+        raise DesignError(
+            "terrain", str(folder), "a folder with OpenCRG ride courses and half-rounds"
+        )
+    courses = []
+    for path in sorted(folder.glob("*.crg")):
+        stem = path.stem
+        if re.search(r"rms_course", stem):
+            road = CrgRoad(path)
+            lo, hi = RIDE_SECTION
+            sel = (road.x >= lo) & (road.x <= hi)
+            courses.append(
+                NrmmCourse(stem, "ride", path, float(np.std(road.h[sel])), RIDE_SECTION, road)
+            )
+        elif stem.startswith("halfround"):
+            road = CrgRoad(path)
+            bump = road.x[road.h > 0]
+            if bump.size == 0:
+                raise DesignError("terrain", str(path), "a half-round obstacle (the file is flat)")
+            courses.append(NrmmCourse(stem, "shock", path, float(road.h.max()),
+                                      (float(bump[0]) - road.grid_spacing, float(bump[-1]) + road.grid_spacing), road))  # fmt: skip
+    if not courses:
+        raise DesignError(
+            "terrain", str(folder), "a folder with *rms_course*.crg / halfround_*.crg files"
+        )
+    courses.sort(key=lambda c: (c.kind != "ride", c.size))
+    return courses
+
+
+def _wheels(vehicle: Vehicle, wheels: str | None) -> str:
+    if wheels is not None:
+        return wheels
+    ok = all(s.unsprung_mass > 0 and s.contact_stiffness > 0 for s in vehicle.stations)
+    return "unsprung" if ok else "rigid"
+
+
+def _road_under_wheels(vehicle: Vehicle, course: NrmmCourse, envelope: bool):
+    if not envelope or vehicle.wheel_radius <= 0:
+        return course.road
+    return _envelope_cached(course.path, course.road.extent, vehicle.wheel_radius)
+
+
+@functools.lru_cache(maxsize=32)
+def _envelope_cached(path, extent, radius):
+    return wheel_envelope(CrgRoad(path), radius, extent)
+
+
+def ride_course_power(
+    vehicle: Vehicle,
+    course: NrmmCourse,
+    speed: float,
+    *,
+    wheels: str | None = None,
+    envelope: bool = True,
+    dt: float = 2.0e-3,
+) -> float:
+    """Absorbed power at the driver (W) over a ride course's undulated section at ``speed``.
+
+    The drive runs from ``LEAD_IN`` m before the section until the driver leaves it; the
+    power is the mean square of the filtered driver acceleration while the driver is over the
+    section (the filter runs from the start).
+    """
+    speed = check_positive("speed", speed, "m/s")
+    x = vehicle.x
+    u0, u1 = course.section
+    start = u0 - LEAD_IN - float(x.max())
+    driver_x = vehicle.driver.x
+    t_in = (u0 - start - driver_x) / speed
+    duration = (u1 - start - driver_x) / speed
+    duration = math.ceil(duration / dt) * dt
+    traj = _simulate(
+        vehicle, _road_under_wheels(vehicle, course, envelope), speed, duration,
+        model="nonlinear", wheels=_wheels(vehicle, wheels), dt=dt, start=start,
+    )  # fmt: skip
+    return absorbed_power(traj.t, traj[f"acc_{vehicle.driver.name}"], settle=t_in)
+
+
+def obstacle_shock(
+    vehicle: Vehicle,
+    course: NrmmCourse,
+    speed: float,
+    *,
+    wheels: str | None = None,
+    envelope: bool = True,
+    dt: float = 1.0e-3,
+) -> float:
+    """Peak vertical acceleration at the driver (g) over an obstacle at ``speed``, after a
+    2nd-order Butterworth low-pass at :data:`SHOCK_FILTER_HZ`."""
+    speed = check_positive("speed", speed, "m/s")
+    x = vehicle.x
+    a, b = course.section
+    start = a - 2.0 - float(x.max())
+    duration = (b + 2.0 - float(x.min()) - start) / speed + 0.5
+    duration = math.ceil(duration / dt) * dt
+    traj = _simulate(
+        vehicle, _road_under_wheels(vehicle, course, envelope), speed, duration,
+        model="nonlinear", wheels=_wheels(vehicle, wheels), dt=dt, start=start,
+    )  # fmt: skip
+    sos = butter(2, SHOCK_FILTER_HZ, fs=1.0 / dt, output="sos")
+    acc = sosfilt(sos, traj[f"acc_{vehicle.driver.name}"])
+    return float(np.max(np.abs(acc)) / GRAVITY)
+
+
+@dataclass(frozen=True)
+class NrmmResult:
+    """Ride- and shock-limited speeds of one vehicle on every course.
+
+    Attributes
+    ----------
+    vehicle : str
+    ride : pandas.DataFrame
+        One row per ride course: ``course``, ``rms_m``, ``rms_in``, ``rms_mm``, ``status``,
+        ``speed_kmh`` (NaN unless found), ``power_w`` (at the limit, or the extreme seen),
+        ``range_kmh``, ``evaluations``.
+    shock : pandas.DataFrame
+        One row per obstacle: ``course``, ``height_m``, ``height_in``, ``height_mm``,
+        ``status``, ``speed_kmh``, ``peak_g``, ``range_kmh``, ``evaluations``.
+    model : str
+        What the drives used ("nonlinear, unsprung wheels, wheel envelope r = 0.305 m").
+    """
+
+    vehicle: str
+    ride: pd.DataFrame
+    shock: pd.DataFrame
+    model: str
+
+    def to_dict(self) -> dict:
+        """JSON-ready dict (``speed_kmh`` null when not found, with the searched range)."""
+
+        def rows(df):
+            out = []
+            for rec in df.to_dict("records"):
+                rec = {
+                    k: (None if isinstance(v, float) and math.isnan(v) else v)
+                    for k, v in rec.items()
+                }
+                out.append(rec)
+            return out
+
+        return {"vehicle": self.vehicle, "model": self.model, "ride_limit_w": RIDE_LIMIT_W,
+                "shock_limit_g": SHOCK_LIMIT_G, "ride": rows(self.ride), "shock": rows(self.shock)}  # fmt: skip
+
+
+def _search(job) -> SpeedLimit:
+    vehicle, course, speed_range, xtol, n_grid, options = job
+    if course.kind == "ride":
+        metric = functools.partial(ride_course_power, vehicle, course, **options)
+        limit = RIDE_LIMIT_W
+    else:
+        metric = functools.partial(obstacle_shock, vehicle, course, **options)
+        limit = SHOCK_LIMIT_G
+    return first_crossing(metric, limit, speed_range, n_grid=n_grid, xtol=xtol)
+
+
+def nrmm(
+    vehicle: Vehicle,
+    terrain: str | os.PathLike | None = None,
+    *,
+    speed_range_kmh: tuple[float, float] = (2.0, 100.0),
+    tol_kmh: float = 0.25,
+    n_grid: int = 8,
+    wheels: str | None = None,
+    envelope: bool = True,
+    executor: str | None = None,
+    workers: int | None = None,
+) -> NrmmResult:
+    """The NRMM ride- and shock-limited speeds of ``vehicle`` on every course in ``terrain``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    terrain : path, optional
+        Folder of OpenCRG files (default :func:`default_terrain_folder`).
+    speed_range_kmh : (float, float)
+        Searched speeds (km/h).
+    tol_kmh : float
+        Speed tolerance of each search (km/h).
+    n_grid : int
+        Log-spaced grid speeds bracketing each first crossing.
+    wheels : {"rigid", "unsprung"}, optional
+        Default: unsprung when every station has a road-wheel mass and contact stiffness.
+    envelope : bool
+        Drive the wheels on the wheel envelope (radius ``vehicle.wheel_radius``).
+    executor, workers
+        As :func:`tracksusp.study.executors.run_map` (one course per task).
+
+    Returns
+    -------
+    NrmmResult
+    """
+    lo, hi = (check_positive("speed_range_kmh", s, "km/h") for s in speed_range_kmh)
+    tol = check_positive("tol_kmh", tol_kmh, "km/h")
+    courses = terrain_courses(terrain)
+    w = _wheels(vehicle, wheels)
+    options = {"wheels": w, "envelope": envelope}
+    jobs = [(vehicle, c, (lo / 3.6, hi / 3.6), tol / 3.6, n_grid, options) for c in courses]
+    results: list[SpeedLimit | None] = [None] * len(jobs)
+    for pos, res in run_map(_search, jobs, executor=executor, workers=workers, chunksize=1):
+        results[pos] = res
+    ride_rows, shock_rows = [], []
+    for c, r in zip(courses, results, strict=True):
+        base = {"course": c.name, "status": r.status,
+                "speed_kmh": math.nan if r.speed is None else 3.6 * r.speed,
+                "range_kmh": f"{3.6 * r.speed_range[0]:g}-{3.6 * r.speed_range[1]:g}",
+                "evaluations": r.evaluations}  # fmt: skip
+        if c.kind == "ride":
+            ride_rows.append({"course": c.name, "rms_m": c.size, "rms_in": c.size / INCH,
+                              "rms_mm": 1e3 * c.size, **base, "power_w": r.value})  # fmt: skip
+        else:
+            shock_rows.append({"course": c.name, "height_m": c.size, "height_in": c.size / INCH,
+                               "height_mm": 1e3 * c.size, **base, "peak_g": r.value})  # fmt: skip
+    env = (
+        f", wheel envelope r = {vehicle.wheel_radius:g} m"
+        if envelope and vehicle.wheel_radius > 0
+        else ""
+    )
+    model = f"nonlinear, {w} wheels{env}"
+    return NrmmResult(vehicle.name, pd.DataFrame(ride_rows), pd.DataFrame(shock_rows), model)
