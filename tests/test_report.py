@@ -13,19 +13,17 @@ from tracksusp.cli import main
 from tracksusp.frequency import critical_speed_bands, resonance_speeds
 from tracksusp.modal import modes
 from tracksusp.report import build_report
-from tracksusp.report_sections import PITCH_LIMIT_DEG
+from tracksusp.report.limits import PITCH_LIMIT_DEG
+from tracksusp.report.sections import SECTIONS
+
+
+QUICK_SECTIONS = ["vehicle", "paper", "frequency", "assumptions"]
 
 
 @pytest.fixture(scope="module")
 def quick_report(tmp_path_factory, vehicle):
     out = tmp_path_factory.mktemp("report") / "m113"
-    metrics = build_report(
-        vehicle,
-        out,
-        quick=True,
-        progress=None,
-        sections=["vehicle", "paper", "frequency", "assumptions"],
-    )
+    metrics = build_report(vehicle, out, quick=True, progress=None, sections=QUICK_SECTIONS)
     return out, metrics
 
 
@@ -73,17 +71,30 @@ def test_metrics_json_equals_the_api(quick_report, vehicle):
     assert m["vehicle"]["stations_x"] == list(vehicle.x)
 
 
+def test_rebuilding_gives_byte_identical_figures(quick_report, vehicle, tmp_path):
+    """Regenerating a report does not rewrite figures whose content did not change (issue 12):
+    fixed SVG hash salt, no dates in SVG or PNG."""
+    first, _ = quick_report
+    again = tmp_path / "m113"
+    build_report(vehicle, again, quick=True, progress=None, sections=QUICK_SECTIONS)
+    names = sorted(p.name for p in (first / "figures").iterdir())
+    assert any(n.endswith(".svg") for n in names) and any(n.endswith(".png") for n in names)
+    assert names == sorted(p.name for p in (again / "figures").iterdir())
+    for name in names:
+        a = (first / "figures" / name).read_bytes()
+        assert a == (again / "figures" / name).read_bytes(), name
+    assert b"<dc:date>" not in (first / "figures" / "layout.svg").read_bytes()
+
+
 def test_interrupted_build_keeps_the_last_good_report(tmp_path, vehicle, monkeypatch):
     out = tmp_path / "rep"
     build_report(vehicle, out, quick=True, progress=None, sections=["vehicle"])
     before = (out / "index.html").read_text()
 
-    import tracksusp.report_sections as rs
-
     def boom(ctx):
         raise KeyboardInterrupt
 
-    monkeypatch.setitem(rs.SECTIONS, "paper", boom)
+    monkeypatch.setitem(SECTIONS, "paper", boom)
     with pytest.raises(KeyboardInterrupt):
         build_report(vehicle, out, quick=True, progress=None, sections=["vehicle", "paper"])
     assert (out / "index.html").read_text() == before

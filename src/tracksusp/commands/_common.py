@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from typing import Any
 
@@ -12,6 +11,7 @@ import numpy as np
 
 from tracksusp.design import load_design, m113
 from tracksusp.errors import DesignError
+from tracksusp.jsonable import to_jsonable
 from tracksusp.vehicle import Vehicle
 
 __all__ = [
@@ -20,7 +20,6 @@ __all__ = [
     "parse_range",
     "print_json",
     "add_command",
-    "to_jsonable",
 ]
 
 
@@ -80,23 +79,7 @@ def parse_range(text: str, name: str, positive: bool = True) -> np.ndarray:
     return values
 
 
-def to_jsonable(obj: Any) -> Any:
-    """Convert numpy scalars/arrays and nested containers to JSON-serialisable Python."""
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if isinstance(obj, (np.floating, float)):
-        v = float(obj)
-        return v if math.isfinite(v) else None
-    if isinstance(obj, np.integer):
-        return int(obj)
-    return obj
-
-
 def print_json(obj: Any) -> None:
-    """Print ``obj`` as indented JSON on stdout."""
+    """Print ``obj`` as indented JSON on stdout (:func:`tracksusp.jsonable.to_jsonable` first)."""
     json.dump(to_jsonable(obj), sys.stdout, indent=2)
     sys.stdout.write("\n")

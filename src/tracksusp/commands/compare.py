@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from tracksusp.active.compare import comparison_table, pitch_acc_psd, run_comparison
+from tracksusp.active.ride_speed import active_ride_speeds
 from tracksusp.commands._common import (
     add_command,
     add_design_argument,
@@ -13,6 +15,12 @@ from tracksusp.commands._common import (
     print_json,
 )
 from tracksusp.fileio import atomic_path
+from tracksusp.plots.active import (
+    plot_pitch_acc_history,
+    plot_pitch_acc_psd,
+    plot_reductions,
+    plot_ride_speeds,
+)
 
 EXAMPLES = """  tracksusp compare                      the M113 with the default actuators and controllers
   tracksusp compare m113_active --quick   the active-suspension design, short drives
@@ -66,8 +74,6 @@ def _names(text):
 
 
 def run(args) -> int:
-    from tracksusp.active.compare import comparison_table, pitch_acc_psd, run_comparison
-
     vehicle = load_vehicle(args)
     speeds = None
     if args.speeds_kmh is not None:
@@ -85,8 +91,6 @@ def run(args) -> int:
     table = comparison_table(runs)
     ride = None
     if args.ride_speed:
-        from tracksusp.active.ride_speed import active_ride_speeds
-
         ctrl = [c for c in (_names(args.controllers) or ["lqr", "mpc"]) if c != "passive"]
         ride = active_ride_speeds(
             vehicle,
@@ -100,7 +104,7 @@ def run(args) -> int:
         with atomic_path(args.csv) as tmp:
             table.to_csv(tmp, index=False)
     if args.figures:
-        _figures(runs, table, ride, Path(args.figures), pitch_acc_psd)
+        _figures(runs, table, ride, Path(args.figures))
     if args.json:
         rows = table.to_dict(orient="records")
         if ride is not None:
@@ -141,14 +145,7 @@ def _print_table(name, table) -> None:
     print("the actuators deliver (W, both sides; negative = dissipated).")
 
 
-def _figures(runs, table, ride, folder: Path, pitch_acc_psd) -> None:
-    from tracksusp.plots.active import (
-        plot_pitch_acc_history,
-        plot_pitch_acc_psd,
-        plot_reductions,
-        plot_ride_speeds,
-    )
-
+def _figures(runs, table, ride, folder: Path) -> None:
     folder.mkdir(parents=True, exist_ok=True)
     groups: dict = {}
     for r in runs:

@@ -7,6 +7,7 @@ from pathlib import Path
 from tracksusp.commands._common import add_command, add_design_argument, load_vehicle, print_json
 from tracksusp.errors import DesignError
 from tracksusp.fileio import check_output_folder, safe_folder_name
+from tracksusp.report import build_report
 
 EXAMPLES = """  tracksusp report                          bundled M113 -> reports/m113/
   tracksusp report designs/m113_soft.toml -o /tmp/soft
@@ -41,8 +42,6 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from tracksusp.report import build_report
-
     vehicle = load_vehicle(args)
     if args.output is not None and not str(args.output).strip():
         raise DesignError("--output", args.output, "a folder name")

@@ -5,7 +5,11 @@ from __future__ import annotations
 import math
 
 from tracksusp.commands._common import add_command, add_design_argument, load_vehicle, print_json
+from tracksusp.design import load_design
 from tracksusp.errors import DesignError
+from tracksusp.fileio import atomic_path
+from tracksusp.plots.study import plot_ride_speed
+from tracksusp.study import Criterion, ride_speed_table, time_domain_evaluator, write_csv
 
 EXAMPLES = """  tracksusp ride-speed
   tracksusp ride-speed --compare m113_soft m113_stiff m113_all_dampers --plot ride_speed.png
@@ -51,9 +55,6 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from tracksusp.design import load_design
-    from tracksusp.study import Criterion, ride_speed_table
-
     vehicle = load_vehicle(args)
     settings = vehicle.extras.get("study") or {}
     designs = {vehicle.name: vehicle}
@@ -76,13 +77,8 @@ def run(args) -> int:
     if args.verify:
         out["verify"] = _verify(designs, table)
     if args.csv:
-        from tracksusp.study import write_csv
-
         write_csv(table, args.csv)
     if args.plot:
-        from tracksusp.fileio import atomic_path
-        from tracksusp.plots.study import plot_ride_speed
-
         fig = plot_ride_speed(table, max_speed_kmh=3.6 * vmax)
         with atomic_path(args.plot) as tmp:
             fig.savefig(tmp, dpi=120)
@@ -119,8 +115,6 @@ def run(args) -> int:
 
 
 def _verify(designs, table) -> dict | None:
-    from tracksusp.study import time_domain_evaluator
-
     found = table[(table.metric.str.startswith("absorbed_power")) & (table.status == "found")]
     if found.empty:
         return None

@@ -45,7 +45,7 @@ def plot_paper_figure(data) -> Figure:
     Parameters
     ----------
     data : tracksusp.study.FigureData
-        From :func:`tracksusp.study.paper_figure`.
+        From :func:`tracksusp.paper.study.paper_figure`.
 
     Returns
     -------

@@ -1,8 +1,8 @@
 """Time-domain plots: trajectories and the paper's Figs. 7, 10 and 12.
 
 Every function takes computed results (:class:`~tracksusp.trajectory.Trajectory`,
-:class:`~tracksusp.paper_figures.PitchComparison`,
-:class:`~tracksusp.paper_figures.CharacteristicsEffect`) and returns a
+:class:`~tracksusp.paper.figures.PitchComparison`,
+:class:`~tracksusp.paper.figures.CharacteristicsEffect`) and returns a
 :class:`matplotlib.figure.Figure`; angles are shown in degrees.
 """
 

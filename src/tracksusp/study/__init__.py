@@ -4,7 +4,8 @@
   time-domain, serial / process pool / Dask, as a tidy pandas DataFrame (one row per case),
   written to CSV as it goes and resumable. Lower level: :func:`make_cases`, :func:`run_cases`.
 * :func:`paper_figure` / :func:`paper_study` -- the seed paper's Figs. 13–16 (stiffness,
-  damping, excitation frequency, road amplitude) as time histories and summary curves.
+  damping, excitation frequency, road amplitude) as time histories and summary curves; kept
+  here for compatibility, the code lives in :mod:`tracksusp.paper.study` (see ``__getattr__``).
 * :func:`ride_limited_speed` / :func:`ride_speed_table` -- speed at 6 W absorbed power or at
   ISO 2631-1 comfort levels per roughness.
 * :func:`optimise_damping` -- damper coefficient for the least absorbed power within a stroke
@@ -23,14 +24,6 @@ from tracksusp.study.engine import (
 )
 from tracksusp.study.executors import available_workers, run_map
 from tracksusp.study.optimise import DamperOptimum, optimise_damping
-from tracksusp.study.paper import (
-    FIGURES,
-    PAPER_CASE,
-    FigureData,
-    PaperCase,
-    paper_figure,
-    paper_study,
-)
 from tracksusp.study.parameters import DESIGN_PARAMETERS, PARAMETERS, ROAD_PARAMETERS, Parameter
 from tracksusp.study.ride_speed import (
     COMFORT_LEVELS,
@@ -84,6 +77,26 @@ __all__ = [
     "SweepRoad",
     "as_sweep_road",
 ]
+
+
+#: Names of :mod:`tracksusp.paper.study` still offered here for compatibility.
+_PAPER_NAMES = frozenset(
+    {"FIGURES", "PAPER_CASE", "FigureData", "PaperCase", "paper_figure", "paper_study"}
+)
+
+
+def __getattr__(name: str):
+    """``tracksusp.study.paper_figure`` and friends, kept for compatibility.
+
+    The paper's study lives in :mod:`tracksusp.paper.study`, a layer above this package (it
+    runs on :func:`run_map` and :func:`steady_amplitudes`), so it is imported on first use
+    rather than here: the study machinery never depends on the paper.
+    """
+    if name in _PAPER_NAMES:
+        from tracksusp.paper import study as paper_study  # compatibility alias to a higher layer
+
+        return getattr(paper_study, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def parse_study_section(table, keypath: str = "study", base_dir=None, vehicle=None) -> dict:

@@ -38,6 +38,8 @@ import pandas as pd
 from tracksusp.errors import DesignError, check_choice, check_positive
 from tracksusp.frequency import road_amplitude
 from tracksusp.ride import sine_steady_state
+from tracksusp.road import SineRoad
+from tracksusp.simulate import simulate
 from tracksusp.study.cases import steady_amplitudes
 from tracksusp.study.executors import run_map
 from tracksusp.study.parameters import apply_design
@@ -168,9 +170,6 @@ def _case_args(vehicle: Vehicle, parameter: str, value: float, case: PaperCase):
 
 def _history(job) -> dict:
     """Time history of one parameter value (module level: runs on any executor)."""
-    from tracksusp.road import SineRoad
-    from tracksusp.simulate import simulate
-
     vehicle, speed, height, case, model, dt = job
     traj = simulate(
         vehicle, SineRoad(height, case.wavelength), speed, case.duration, model=model, dt=dt

@@ -1,0 +1,88 @@
+"""What a report is made of: text, tables and figures in numbered sections, and the context
+the section builders share.
+
+Section builders (:mod:`tracksusp.report.sections`) import these; the renderers
+(:mod:`tracksusp.report.render`) and the builder (:mod:`tracksusp.report.build`) read them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import pandas as pd
+from matplotlib.figure import Figure
+
+from tracksusp.vehicle import Vehicle
+
+__all__ = ["Text", "Table", "FigureBlock", "Section", "ReportContext"]
+
+
+@dataclass
+class Text:
+    """A paragraph. ``**bold**``, ``*italic*`` and ``code`` (backticks) are rendered in HTML."""
+
+    text: str
+
+
+@dataclass
+class Table:
+    """A table; saved as ``data/<name>.csv``."""
+
+    name: str
+    frame: pd.DataFrame
+    caption: str = ""
+    floatfmt: str = "{:.4g}"
+
+
+@dataclass
+class FigureBlock:
+    """A figure; saved as ``figures/<name>.png`` and ``.svg``."""
+
+    name: str
+    figure: Figure
+    caption: str = ""
+
+
+@dataclass
+class Section:
+    """A numbered report section: a title and its blocks in order."""
+
+    title: str
+    blocks: list = field(default_factory=list)
+
+    def text(self, text: str) -> None:
+        """Append a paragraph."""
+        self.blocks.append(Text(text))
+
+    def table(
+        self, name: str, frame: pd.DataFrame, caption: str = "", floatfmt: str = "{:.4g}"
+    ) -> None:
+        """Append a table (written to ``data/<name>.csv``)."""
+        self.blocks.append(Table(name, frame, caption, floatfmt))
+
+    def figure(self, name: str, figure: Figure, caption: str = "") -> None:
+        """Append a figure (written to ``figures/<name>.png`` and ``.svg``)."""
+        self.blocks.append(FigureBlock(name, figure, caption))
+
+
+@dataclass
+class ReportContext:
+    """What section builders share: the vehicle, the mode, the metrics collected, progress.
+
+    Attributes
+    ----------
+    vehicle : Vehicle
+    quick : bool
+        Coarser grids and shorter simulations.
+    metrics : dict
+        Filled by the sections with the numbers they show (written to ``metrics.json``).
+    progress : callable
+        Called with a message at each long step.
+    """
+
+    vehicle: Vehicle
+    quick: bool = False
+    metrics: dict[str, Any] = field(default_factory=dict)
+    progress: Callable[[str], None] = lambda msg: None
