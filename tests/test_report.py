@@ -16,7 +16,6 @@ from tracksusp.report import build_report
 from tracksusp.report.limits import PITCH_LIMIT_DEG
 from tracksusp.report.sections import SECTIONS
 
-
 QUICK_SECTIONS = ["vehicle", "paper", "frequency", "assumptions"]
 
 

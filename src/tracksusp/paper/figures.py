@@ -487,5 +487,5 @@ def paper_against_exact(
         W = 0.5 * h * np.exp(1j * 2 * np.pi * vehicle.x / lam)
         one_dof = abs(np.sum(H[:n] * W) + np.sum(H[n:] * 1j * q * W))
         coupled = abs(road_response(vehicle, V, lam, "pitch")) * h / 2
-        out.append(PaperAgainstExact(kmh, paper_amp, one_dof, coupled))
+        out.append(PaperAgainstExact(float(kmh), float(paper_amp), float(one_dof), float(coupled)))
     return out

@@ -9,6 +9,7 @@ from tracksusp import frequency as fr
 from tracksusp.plots.frequency import plot_avoidance_chart, plot_bode, plot_transmissibility
 from tracksusp.report.blocks import ReportContext, Section
 from tracksusp.report.limits import DRIVER_ACC_LIMIT, PITCH_LIMIT_DEG
+from tracksusp.road import SineRoad
 
 __all__ = ["frequency_section"]
 
@@ -104,7 +105,7 @@ def frequency_section(ctx: ReportContext) -> Section:
     cases = {}
     for name, case in v.extras.get("roads", {}).items():
         road = case.road
-        if type(road).__name__ == "SineRoad":
+        if isinstance(road, SineRoad):
             b = fr.critical_speed_bands(
                 v, road.wavelength, road.h, np.radians(PITCH_LIMIT_DEG), "pitch", max_speed=vmax
             )
