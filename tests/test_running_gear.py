@@ -7,6 +7,8 @@ import math
 
 import numpy as np
 import pytest
+from scipy.interpolate import PchipInterpolator
+from scipy.optimize import brentq
 
 from tracksusp.design import design_path, load_design, loads_design
 from tracksusp.errors import DesignError
@@ -48,11 +50,11 @@ def test_derived_stations_of_the_chrono_m113():
     assert s3.damper.average == pytest.approx(500.0 / lever3**2, rel=1e-12)
     assert s1.damper.average > s3.damper.average
     assert v.damper_stations == (1, 2, 3, 4, 5)
-    # the spring table's slope at rest is the wheel rate
+    # the spring table's slope at rest (PCHIP, as the plant interpolates it) is the wheel rate
     defl, force = np.array(s3.spring_deflection), np.array(s3.spring_force)
-    travel_at_rest = np.interp(d[2].load, force, defl)
-    slope = np.gradient(force, defl)
-    assert np.interp(travel_at_rest, defl, slope) == pytest.approx(s3.stiffness, rel=2e-3)
+    table = PchipInterpolator(defl, force)
+    travel_at_rest = brentq(lambda f: table(f) - d[2].load, defl[0], defl[-1])
+    assert float(table.derivative()(travel_at_rest)) == pytest.approx(s3.stiffness, rel=1e-3)
     assert v.wheel_radius == 0.305
 
 
