@@ -45,7 +45,7 @@ def test_sweep_json_and_sine_road(tmp_path, capsys):
             "--param",
             "road_height=0.02,0.04",
             "--road",
-            "sine:0.05:5",
+            "sine:h=0.05,a=5",
             "--speed-kmh",
             "20",
             "--metrics",

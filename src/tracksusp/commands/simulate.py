@@ -2,26 +2,27 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 
 from tracksusp.commands._common import add_command, add_design_argument, load_vehicle, print_json
-from tracksusp.errors import DesignError, check_positive
+from tracksusp.errors import check_positive
 from tracksusp.fileio import atomic_path
+from tracksusp.road import ROAD_SPEC_HELP, RoadCase, parse_road
 
-EXAMPLES = """  tracksusp simulate --road sine:h=0.1,a=8 --speed-kmh 30 --duration 10
+EXAMPLES = (
+    """  tracksusp simulate --road sine:h=0.1,a=8 --speed-kmh 30 --duration 10
   tracksusp simulate --road iso:C --speed-kmh 54 --duration 60 --model nonlinear --json
   tracksusp simulate designs/m113_real.toml --road sine_8m --model nonlinear --plot run.png
-  tracksusp simulate --road bump:r=0.15 --speed-kmh 20 --duration 5 --model nonlinear \\
+  tracksusp simulate --road bump:h=0.15 --speed-kmh 20 --duration 5 --model nonlinear \\
       --wheels unsprung --csv bump.csv
   tracksusp simulate --road flat --phi0-deg 3 --duration 4 --model nonlinear
 
-road specs: a [roads.NAME] table of the design; sine:h=H,a=A (full height, wavelength, m);
-iso:CLASS[,length=L,seed=S] (ISO 8608 class A..H; length defaults to the drive);
-bump:r=R[,x=X,wheel=RW] (half-round of radius R at X m, default 10; path of a wheel of radius RW,
-default 0.305); flat.
 """
+    + ROAD_SPEC_HELP
+)
 
 
 def register(sub) -> None:
@@ -37,8 +38,8 @@ def register(sub) -> None:
         "--road",
         default=None,
         metavar="SPEC",
-        help="road: a design road name or sine:/iso:/bump:/flat (default: the design's first "
-        "road, else sine:h=0.1,a=8)",
+        help="road: a design road name or a road spec (see 'road specs' below; default: the "
+        "design's first road, else sine:h=0.1,a=8)",
     )
     p.add_argument(
         "--speed-kmh",
@@ -62,68 +63,38 @@ def register(sub) -> None:
     p.add_argument("--json", action="store_true", help="machine-readable summary")
 
 
-def _kv(text: str, spec: str) -> dict[str, float]:
-    out = {}
-    if not text:
-        return out
-    for part in text.split(","):
-        if "=" not in part:
-            raise DesignError("--road", spec, "key=value pairs after the road type")
-        k, v = part.split("=", 1)
-        try:
-            out[k.strip()] = float(v)
-        except ValueError:
-            raise DesignError("--road", spec, f"a number for {k.strip()!r}") from None
-    return out
+#: Road-wheel radius (m) a ``bump:`` spec assumes when the vehicle has none: the M113's (Chrono).
+#: Kept here until ``Vehicle.wheel_radius`` exists; then the vehicle's value is used.
+_FALLBACK_WHEEL_RADIUS = 0.305
 
 
-def parse_road(spec: str | None, vehicle, speed: float | None, duration: float):
-    """Turn a road spec into ``(road, speed_m_s, name)``.
+def vehicle_wheel_radius(vehicle) -> float:
+    """The road-wheel radius (m) ``bump:`` specs use: ``vehicle.wheel_radius``, else the M113's."""
+    return getattr(vehicle, "wheel_radius", None) or _FALLBACK_WHEEL_RADIUS
 
-    ``speed`` (m/s) may be None: a design road case then supplies its first speed (else
-    20 km/h).
+
+def road_case(spec: str | None, vehicle, speed: float | None, duration: float) -> RoadCase:
+    """The road case of ``--road`` (:func:`tracksusp.road.parse_road`), its speed resolved.
+
+    ``spec`` None: the design's first road case, else ``sine:h=0.1,a=8``. ``speed`` (m/s) None:
+    a design road case's first speed, else 20 km/h. The returned case has one speed.
     """
-    from tracksusp import road as R
-
     cases = vehicle.extras.get("roads") or {}
     if spec is None:
         spec = next(iter(cases)) if cases else "sine:h=0.1,a=8"
-    if spec in cases:
-        case = cases[spec]
-        if speed is None:
-            speed = case.speeds[0] if case.speeds else 20 / 3.6
-        return case.road, speed, spec
-    if speed is None:
+    if speed is None and spec.strip() not in cases:
         speed = 20 / 3.6
-    kind, _, rest = spec.partition(":")
-    kind = kind.strip().lower()
-    if kind == "flat":
-        return R.Flat(), speed, "flat"
-    if kind == "sine":
-        a = _kv(rest, spec)
-        if "h" not in a or "a" not in a:
-            raise DesignError("--road", spec, "sine:h=H,a=A (full height and wavelength, m)")
-        return R.SineRoad(a["h"], a["a"]), speed, spec
-    if kind == "iso":
-        cls, _, more = rest.partition(",")
-        a = _kv(more, spec)
-        span = float(np.ptp(vehicle.x))
-        length = a.get("length", math.ceil(speed * duration + span + 10.0))
-        seed = int(a.get("seed", 1))
-        return R.Iso8608Road(cls.strip().upper() or "C", length, seed=seed), speed, spec
-    if kind == "bump":
-        a = _kv(rest, spec)
-        if "r" not in a:
-            raise DesignError("--road", spec, "bump:r=R[,x=X,wheel=RW] (m)")
-        road = R.HalfRound(a["r"], a.get("x", 10.0), wheel_radius=a.get("wheel", 0.305))
-        return road, speed, spec
-    raise DesignError(
-        "--road",
+    case = parse_road(
         spec,
-        "a design road name ("
-        + (", ".join(cases) or "none in this design")
-        + ") or sine:h=..,a=.. / iso:C / bump:r=.. / flat",
+        design_roads=cases,
+        speed=speed,
+        duration=duration,
+        vehicle=vehicle,
+        wheel_radius=vehicle_wheel_radius(vehicle),
     )
+    if not case.speeds:
+        case = dataclasses.replace(case, speeds=(20 / 3.6,))
+    return case
 
 
 def summary(traj) -> dict:
@@ -161,7 +132,8 @@ def run(args) -> int:
     vehicle = load_vehicle(args)
     duration = check_positive("--duration", args.duration, "s")
     speed = None if args.speed_kmh is None else check_positive("--speed-kmh", args.speed_kmh) / 3.6
-    road, speed, name = parse_road(args.road, vehicle, speed, duration)
+    case = road_case(args.road, vehicle, speed, duration)
+    road, speed, name = case.road, case.speeds[0], case.name
     from tracksusp.simulate import simulate
 
     dofs = ("bounce", "pitch", "roll") if args.roll else ("bounce", "pitch")

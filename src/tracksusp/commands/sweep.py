@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import sys
 
 from tracksusp.commands._common import (
@@ -11,17 +12,24 @@ from tracksusp.commands._common import (
     parse_range,
     print_json,
 )
+from tracksusp.commands.simulate import vehicle_wheel_radius
 from tracksusp.errors import DesignError
+from tracksusp.road import ROAD_SPEC_HELP, parse_road
 
-EXAMPLES = """  tracksusp sweep --param stiffness_scale=0.5:1.5:11 --speed-kmh 10:60:11 --road C -o results.csv
-  tracksusp sweep --param damping=5e3:40e3:8 --road sine:0.05:5 --speed-kmh 5:70:27 \\
+EXAMPLES = (
+    """  tracksusp sweep --param stiffness_scale=0.5:1.5:11 --speed-kmh 10:60:11 --road C -o results.csv
+  tracksusp sweep --param damping=5e3:40e3:8 --road sine:h=0.05,a=5 --speed-kmh 5:70:27 \\
       --metrics pitch_amp,stroke_use -o damping.csv --plot damping.png
   tracksusp sweep --param road_class=B,C,D --speed-kmh 20,40 --domain time --duration 30 \\
       --model nonlinear --workers 2 -o time.csv
   tracksusp sweep --param damper_stations=1+2+5,1+2+4+5,1+2+3+4+5 --road D --speed-kmh 30 -o d.csv
   tracksusp sweep ... --dask tcp://scheduler:8786     (run the cases on a Dask cluster)
   tracksusp sweep ... -o results.csv --resume         (after an interruption: finish the rest)
+
 """
+    + ROAD_SPEC_HELP
+    + "  (random roads are drawn per case: no seed=/length= here)\n"
+)
 
 
 def register(sub) -> None:
@@ -46,8 +54,9 @@ def register(sub) -> None:
         "--road",
         action="append",
         default=[],
-        metavar="NAME",
-        help="ISO 8608 class letter, a [roads.NAME] of the design, or sine:HEIGHT:WAVELENGTH (m, full height); repeatable",
+        metavar="SPEC",
+        help="a design road name or a road spec (see 'road specs' below: C, iso:C, "
+        "sine:h=0.05,a=5, bump:h=0.15, csv:PATH, flat); repeatable",
     )
     p.add_argument(
         "--metrics", default=None, help="comma-separated metric names or globs (default: all)"
@@ -113,19 +122,28 @@ def _parse_param(text: str, modifiers=None):
     return name, [v.strip() for v in spec.split(",") if v.strip()]
 
 
-def _parse_road(text: str):
-    if text.lower().startswith("sine:"):
-        from tracksusp.road import SineRoad
+_REALISATION_KEYS = re.compile(r"(^|[,:])\s*(seed|length)\s*=")
 
-        parts = text.split(":")[1:]
-        try:
-            h, a = (float(x) for x in parts)
-        except ValueError:
-            raise DesignError(
-                "--road", text, "sine:HEIGHT:WAVELENGTH in m, e.g. sine:0.05:5"
-            ) from None
-        return text, SineRoad(h, a)
-    return text, text
+
+def _parse_road(text, vehicle):
+    """``(name, RoadCase)`` of one ``--road`` (the one grammar, :func:`tracksusp.road.parse_road`)."""
+    if not isinstance(text, str):  # a road object from the design's [study] table
+        return str(getattr(text, "name", text)), text
+    design_roads = vehicle.extras.get("roads") or {}
+    case = parse_road(
+        text,
+        design_roads=design_roads,
+        vehicle=vehicle,
+        wheel_radius=vehicle_wheel_radius(vehicle),
+    )
+    if case.is_spectral and text.strip() not in design_roads and _REALISATION_KEYS.search(text):
+        raise DesignError(
+            "--road",
+            text,
+            "no seed=/length= in a sweep: its random roads are drawn per case "
+            "(--seed, --seed-by, --duration)",
+        )
+    return case.name, case
 
 
 def _workers(args):
@@ -160,7 +178,7 @@ def run(args) -> int:
             "--speed-kmh", None, "speeds in km/h, e.g. 10:60:11 (or study.speed_kmh in the design)"
         )
     road_args = args.road or settings.get("roads", [])
-    roads = dict(_parse_road(r) for r in road_args) or None
+    roads = dict(_parse_road(r, vehicle) for r in road_args) or None
     metrics = (
         [m.strip() for m in args.metrics.split(",") if m.strip()]
         if args.metrics

@@ -43,14 +43,38 @@ Two tracks
 :class:`TwoTrackRoad` holds a left and a right profile (``same``, ``independent`` or an ISO 8608
 ``correlated`` pair); :func:`station_excitation` then returns both tracks.
 
-Design files
-------------
-:func:`road_from_table` parses one ``[roads.NAME]`` TOML table into a :class:`RoadCase`
-(``name``, ``road``, ``speeds`` in m/s); :func:`parse_roads_section` parses the whole
-``[roads]`` section. The format is described in :func:`road_from_table`.
+Road cases, specs, design files
+-------------------------------
+A :class:`RoadCase` (:mod:`tracksusp.road.case`) is the one road case of every study: ``name``,
+``road``, ``speeds`` (m/s), ``kind`` (declared by the profile class's ``road_kind``, one of
+:data:`ROAD_KINDS`), its extent and obstacle end, and the one drive rule
+(:meth:`RoadCase.duration`, :meth:`RoadCase.settle` with a :class:`DriveRule`,
+:func:`drive_length`). :func:`parse_road` (:mod:`tracksusp.road.spec`) is the one ``--road``
+grammar (:data:`ROAD_SPEC_HELP`). :func:`road_from_table` parses one ``[roads.NAME]`` TOML
+table into a :class:`RoadCase`; :func:`parse_roads_section` parses the whole ``[roads]``
+section. The format is described in :func:`road_from_table`.
+
+To add a road type: a :class:`Profile` subclass with its ``road_kind`` (one module here), and,
+for design files and the CLI, a row in :mod:`tracksusp.road.tables` and
+:mod:`tracksusp.road.spec`.
 """
 
-from tracksusp.road.excitation import Excitation, TwoTrackExcitation, station_excitation
+from tracksusp.road.case import (
+    COMPARISON_DRIVE,
+    REPORT_DRIVE,
+    DriveRule,
+    RoadCase,
+    drive_length,
+    obstacle_end,
+    road_kind,
+)
+from tracksusp.road.excitation import (
+    Excitation,
+    TwoTrackExcitation,
+    corner_excitation,
+    station_excitation,
+)
+from tracksusp.road.hermite import hermite, hermite_coefficients, hermite_fractions
 from tracksusp.road.iso8608 import (
     ISO8608_BAND,
     ISO8608_CLASS_LIMITS,
@@ -63,8 +87,17 @@ from tracksusp.road.iso8608 import (
 )
 from tracksusp.road.measured import MeasuredProfile
 from tracksusp.road.obstacles import HalfRound, Pothole, Ramp, Step, TrapezoidalBump
-from tracksusp.road.profile import Flat, Profile, Scaled, Sequence, SineRoad, SumProfile
-from tracksusp.road.tables import RoadCase, parse_roads_section, road_from_table
+from tracksusp.road.profile import (
+    ROAD_KINDS,
+    Flat,
+    Profile,
+    Scaled,
+    Sequence,
+    SineRoad,
+    SumProfile,
+)
+from tracksusp.road.spec import ROAD_SPEC_HELP, parse_road
+from tracksusp.road.tables import parse_roads_section, road_from_table
 from tracksusp.road.two_track import TwoTrackRoad
 
 __all__ = [
@@ -85,7 +118,20 @@ __all__ = [
     "Excitation",
     "TwoTrackExcitation",
     "station_excitation",
+    "corner_excitation",
     "RoadCase",
+    "DriveRule",
+    "COMPARISON_DRIVE",
+    "REPORT_DRIVE",
+    "drive_length",
+    "obstacle_end",
+    "road_kind",
+    "ROAD_KINDS",
+    "parse_road",
+    "ROAD_SPEC_HELP",
+    "hermite",
+    "hermite_coefficients",
+    "hermite_fractions",
     "road_from_table",
     "parse_roads_section",
     "iso8608_gd",

@@ -1,6 +1,8 @@
 """Road height and velocity under every station at constant speed (station i at x_CG + x_i).
 
-Part of :mod:`tracksusp.road` (see its docstring for the conventions).
+Part of :mod:`tracksusp.road` (see its docstring for the conventions). The one place the road
+under the vehicle is evaluated: :func:`station_excitation` per station and track (analyses),
+:func:`corner_excitation` per corner of a station geometry (the simulation models).
 """
 
 from __future__ import annotations
@@ -148,12 +150,105 @@ def station_excitation(
                 "(road shorter than the drive: lengthen the road, shorten t, or move the start x0)",
             )
     pos = (x0 + v * tt)[:, None] + xs[None, :]
+    wl, wdl, wr, wdr = _tracks(road, pos, v)
+    if isinstance(road, TwoTrackRoad):
+        return TwoTrackExcitation(tt, xs, v, x0, wl, wdl, wr, wdr)
+    return Excitation(tt, xs, v, x0, wl, wdl)
+
+
+def _tracks(road: Profile | TwoTrackRoad, pos: np.ndarray, speed: float):
+    """Heights (m) and road velocities (m/s) at road positions ``pos`` on both tracks.
+
+    One track: the same arrays for left and right. The road velocity is ``V·slope``.
+    """
     if isinstance(road, TwoTrackRoad):
         hl, sl = road.left.height_and_slope(pos)
         if road.right is road.left:
             hr, sr = hl, sl
         else:
             hr, sr = road.right.height_and_slope(pos)
-        return TwoTrackExcitation(tt, xs, v, x0, hl, v * sl, hr, v * sr)
+        return hl, speed * sl, hr, speed * sr
     h, s = road.height_and_slope(pos)
-    return Excitation(tt, xs, v, x0, h, v * s)
+    wd = speed * s
+    return h, wd, h, wd
+
+
+def corner_excitation(
+    road: Profile | TwoTrackRoad,
+    geometry: Any,
+    station_x: Any,
+    speed: float,
+    t: Any,
+    start: float = 0.0,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Road height and velocity under every corner of a station geometry at times ``t``.
+
+    A corner on the left (right) track sees that track's road; a lumped corner of a
+    bounce–pitch model (side ``"both"``) sees the mean of the two tracks.
+
+    Parameters
+    ----------
+    road : Profile or TwoTrackRoad
+    geometry : HullGeometry
+        The corners (:func:`tracksusp.geometry.hull_geometry`): uses ``n_corners``,
+        ``station`` (0-based station index per corner), ``side`` (``"left"``, ``"right"`` or
+        lumped) and ``suffix`` (for the error message).
+    station_x : array_like, shape (n_stations,)
+        Station positions from the CG (m, + ahead).
+    speed : float
+        V (m/s).
+    t : array_like, shape (n_t,)
+        Times (s).
+    start : float, default 0.0
+        Road position of the CG at t = 0 (m).
+
+    Returns
+    -------
+    w, wdot : numpy.ndarray, shape (n_t, n_corners)
+        Heights (m) and road velocities ``V·slope`` (m/s).
+
+    Raises
+    ------
+    DesignError
+        Road shorter than the drive (a station leaves ``road.domain``; round-off of
+        ``1e-9·max|x|`` is tolerated and clipped), or non-finite heights/slopes.
+    """
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    pos = start + speed * t[:, None] + np.asarray(station_x, dtype=float)[None, :]
+    lo, hi = road.domain
+    if pos.size:
+        tol = 1e-9 * max(1.0, float(np.max(np.abs(pos))))
+        if pos.min() < lo - tol or pos.max() > hi + tol:
+            raise DesignError(
+                "road",
+                f"covering [{lo:.6g}, {hi:.6g}] m",
+                f"a road covering the drive [{pos.min():.6g}, {pos.max():.6g}] m (road shorter "
+                "than the drive: lengthen the road, shorten the duration, or move the start)",
+            )
+        pos = np.clip(pos, lo, hi)
+    wl, wdl, wr, wdr = _tracks(road, pos, speed)
+    wl, wdl = np.asarray(wl, dtype=float), np.asarray(wdl, dtype=float)
+    wr, wdr = np.asarray(wr, dtype=float), np.asarray(wdr, dtype=float)
+    cols_w, cols_wd = [], []
+    for c in range(geometry.n_corners):
+        k = geometry.station[c]
+        side = geometry.side[c]
+        if side == "left":
+            cols_w.append(wl[:, k])
+            cols_wd.append(wdl[:, k])
+        elif side == "right":
+            cols_w.append(wr[:, k])
+            cols_wd.append(wdr[:, k])
+        else:
+            cols_w.append(0.5 * (wl[:, k] + wr[:, k]))
+            cols_wd.append(0.5 * (wdl[:, k] + wdr[:, k]))
+    w = np.stack(cols_w, axis=1)
+    wd = np.stack(cols_wd, axis=1)
+    if not (np.all(np.isfinite(w)) and np.all(np.isfinite(wd))):
+        bad = np.argwhere(~(np.isfinite(w) & np.isfinite(wd)))[0]
+        raise DesignError(
+            "road",
+            f"non-finite height at t = {t[bad[0]]:.6g} s under corner {geometry.suffix[bad[1]]}",
+            "finite road heights and slopes along the drive (NaN in the profile?)",
+        )
+    return w, wd

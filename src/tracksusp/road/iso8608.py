@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import KW_ONLY, dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from scipy import fft as _fft
@@ -18,6 +18,7 @@ from tracksusp.errors import (
     check_choice,
     check_positive,
 )
+from tracksusp.road.hermite import hermite_coefficients
 from tracksusp.road.profile import Profile, _check_outside, _is_number
 
 # ---------------------------------------------------------------------------------------------
@@ -73,8 +74,8 @@ def iso8608_gd(road_class: str) -> float:
 def iso8608_psd(n: Any, gd_n0: float, waviness: float = 2.0, band=None) -> Any:
     """The ISO 8608 displacement PSD law ``G_d(n) = G_d(n0)·(n/n0)^-w`` (m³), 0 outside ``band``.
 
-    The one implementation of the law: :meth:`Iso8608Road.psd`, the spectral ride route and the
-    sweep road cases all call it.
+    The one implementation of the law: :meth:`Iso8608Road.psd` calls it, and road cases
+    (:class:`tracksusp.road.RoadCase`) use their Iso8608Road's ``psd``.
 
     Parameters
     ----------
@@ -119,7 +120,9 @@ class _UniformCubic:
     Coefficients per interval (local ``t = (x - x_j)/dx`` in [0, 1]):
     ``y = c0 + t·(c1 + t·(c2 + t·c3))``. Built here as the cubic Hermite interpolant of
     exact nodal values and exact nodal slopes, so height and slope are exact at the grid
-    points and the interpolant is C¹ with slope = its exact derivative.
+    points and the interpolant is C¹ with slope = its exact derivative. The coefficients are
+    :func:`tracksusp.road.hermite.hermite_coefficients` on the unit interval (``h = 1``, end
+    derivatives ``dy/dt = dx·dy/dx``); only the evaluation by direct indexing lives here.
     """
 
     def __init__(self, dx: float, y: np.ndarray, dydx: np.ndarray):
@@ -129,9 +132,8 @@ class _UniformCubic:
         self.n = n
         p0, p1 = y, np.roll(y, -1)  # periodic grid
         m0, m1 = dydx * dx, np.roll(dydx, -1) * dx
-        c2 = 3.0 * (p1 - p0) - 2.0 * m0 - m1
-        c3 = 2.0 * (p0 - p1) + m0 + m1
-        self.c = np.ascontiguousarray(np.stack([p0, m0, c2, c3]))
+        c0, c1, c2, c3 = hermite_coefficients(p0, m0, p1, m1, 1.0)
+        self.c = np.ascontiguousarray(np.stack([c0, c1, c2, c3]))
         self.d = np.ascontiguousarray(np.stack([m0, 2.0 * c2, 3.0 * c3]) * self.inv_dx)
 
     def __call__(self, x: np.ndarray, want_h: bool, want_s: bool):
@@ -215,6 +217,8 @@ class Iso8608Road(Profile):
     ``0.008·(2π/p)³`` of its slope amplitude (p = 8 at ``n_max`` by default: 0.1 % and 0.4 %).
     Evaluation costs a few numpy passes (about 10 ms for 600 000 points).
     """
+
+    road_kind: ClassVar[str] = "random"
 
     road_class: str | None
     length: float

@@ -9,7 +9,7 @@ import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from scipy.interpolate import CubicSpline
@@ -54,6 +54,8 @@ class MeasuredProfile(_LengthFromExtent, Profile):
         The points (m), read-only. (The ``height`` argument is stored as ``h``: ``height``
         is the evaluation method.)
     """
+
+    road_kind: ClassVar[str] = "measured"
 
     x: np.ndarray = field(repr=False)
     h: np.ndarray = field(repr=False)

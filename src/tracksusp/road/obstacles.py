@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -48,6 +49,8 @@ class HalfRound(_LengthFromExtent, Profile):
     edges. For time simulation prefer ``wheel_radius`` (0.305 m for the M113 road wheel) or
     a fine time step near the edges.
     """
+
+    road_kind: ClassVar[str] = "obstacle"
 
     radius: float
     position: float
@@ -99,6 +102,8 @@ class TrapezoidalBump(_LengthFromExtent, Profile):
     position : float
         Road position where the up-ramp starts (m).
     """
+
+    road_kind: ClassVar[str] = "obstacle"
 
     h: float
     top_length: float
@@ -153,6 +158,8 @@ class Step(_LengthFromExtent, Profile):
         Horizontal length of the rise (m), >= 0.
     """
 
+    road_kind: ClassVar[str] = "obstacle"
+
     h: float
     position: float
     rise_length: float
@@ -192,6 +199,8 @@ class Ramp(Profile):
         Road position where the ramp starts (m).
     """
 
+    road_kind: ClassVar[str] = "obstacle"
+
     h: float
     length: float
     position: float
@@ -228,6 +237,8 @@ class Pothole(_LengthFromExtent, Profile):
     position : float
         Road position where the hole starts (m).
     """
+
+    road_kind: ClassVar[str] = "obstacle"
 
     depth: float
     width: float

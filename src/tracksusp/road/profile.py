@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -24,6 +24,9 @@ from tracksusp.errors import (
 # the base class
 # ---------------------------------------------------------------------------------------------
 _OUTSIDE = ("error", "flat")
+
+#: The kinds of road a :class:`Profile` subclass may declare in ``road_kind``.
+ROAD_KINDS = ("sine", "random", "obstacle", "measured", "flat", "composite")
 
 
 def _as_x(x: Any) -> tuple[np.ndarray, tuple[int, ...]]:
@@ -56,7 +59,17 @@ class Profile:
     domain : tuple of float
         Where :meth:`height` may be evaluated: ``extent``, or ``(-inf, inf)`` for infinite
         profiles and finite ones built with ``outside="flat"``.
+    road_kind : str or None
+        Class attribute: what kind of road the class is, one of :data:`ROAD_KINDS`
+        (``"sine"``, ``"random"``, ``"obstacle"``, ``"measured"``, ``"flat"``,
+        ``"composite"``). Studies use it (through :class:`tracksusp.road.RoadCase`) to choose
+        the drive duration, the settling time and the frequency-domain route. A new subclass
+        must declare it: a road case refuses a profile whose class leaves it ``None``. (Not
+        called ``kind``: :class:`MeasuredProfile` already has a ``kind`` field, its
+        interpolation.)
     """
+
+    road_kind: ClassVar[str | None] = None
 
     # -- interface ---------------------------------------------------------------------------
     @property
@@ -203,6 +216,8 @@ class SumProfile(_LengthFromExtent, Profile):
         applies its own range rule when evaluated.
     """
 
+    road_kind: ClassVar[str] = "composite"
+
     terms: tuple[Profile, ...]
 
     def __post_init__(self) -> None:
@@ -258,6 +273,11 @@ class Scaled(_LengthFromExtent, Profile):
     profile: Profile
     factor: float
 
+    @property
+    def road_kind(self) -> str | None:  # type: ignore[override]
+        """The scaled profile's kind (a scaled obstacle is still an obstacle)."""
+        return self.profile.road_kind
+
     def __post_init__(self) -> None:
         if not isinstance(self.profile, Profile):
             raise DesignError("profile", self.profile, "a Profile")
@@ -301,6 +321,8 @@ class Sequence(_LengthFromExtent, Profile):
     outside : {"error", "flat"}, default "error"
         Outside ``[start, end]``: raise, or hold the end heights (slope 0).
     """
+
+    road_kind: ClassVar[str] = "composite"
 
     segments: tuple
     start: float = 0.0
@@ -392,6 +414,8 @@ class Sequence(_LengthFromExtent, Profile):
 class Flat(_LengthFromExtent, Profile):
     """A flat road: height 0, slope 0 everywhere."""
 
+    road_kind: ClassVar[str] = "flat"
+
     def _hs(self, x, want_h, want_s):
         return (np.zeros_like(x) if want_h else None), (np.zeros_like(x) if want_s else None)
 
@@ -414,6 +438,8 @@ class SineRoad(_LengthFromExtent, Profile):
     Station ``i`` at speed ``V`` sees ``(h/2)·sin(q·t + 2π·x_i/a + phase)`` with
     ``q = 2πV/a`` (rad/s), the paper's excitation.
     """
+
+    road_kind: ClassVar[str] = "sine"
 
     h: float
     wavelength: float

@@ -1,13 +1,13 @@
-"""Road cases from design files: ``[roads.NAME]`` tables → RoadCase.
+"""Road cases from design files: ``[roads.NAME]`` tables → :class:`~tracksusp.road.RoadCase`.
 
-Part of :mod:`tracksusp.road` (see its docstring for the conventions).
+Part of :mod:`tracksusp.road` (see its docstring for the conventions). The case itself lives in
+:mod:`tracksusp.road.case` (``RoadCase`` is re-exported here for compatibility).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -17,42 +17,16 @@ from tracksusp.errors import (
     check_finite,
     check_positive,
 )
+from tracksusp.road.case import RoadCase
 from tracksusp.road.iso8608 import ISO8608_BAND, ISO8608_WAVINESS, Iso8608Road
 from tracksusp.road.measured import MeasuredProfile
 from tracksusp.road.obstacles import HalfRound, Pothole, Ramp, Step, TrapezoidalBump
 from tracksusp.road.profile import Flat, Profile, Sequence, SineRoad, SumProfile, _is_number
 from tracksusp.road.two_track import TwoTrackRoad
 
-
 # ---------------------------------------------------------------------------------------------
 # design files
 # ---------------------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class RoadCase:
-    """A road case of a design file: a road and the speeds to study it at.
-
-    Attributes
-    ----------
-    name : str
-        The table name (``sine_pitch`` for ``[roads.sine_pitch]``).
-    road : Profile or TwoTrackRoad
-    speeds : tuple of float
-        Speeds (m/s) from the table's ``speed_kmh``; empty if not given.
-    description : str
-        The table's ``description``, if any.
-    """
-
-    name: str
-    road: Profile | TwoTrackRoad
-    speeds: tuple[float, ...] = ()
-    description: str = ""
-
-    @property
-    def speeds_kmh(self) -> tuple[float, ...]:
-        """``speeds`` in km/h."""
-        return tuple(s * 3.6 for s in self.speeds)
-
-
 # type -> (required keys, optional keys); keys map 1:1 onto constructor arguments
 _TYPES: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "flat": ((), ()),
@@ -330,7 +304,7 @@ def road_from_table(table: Mapping, keypath: str, base_dir: str | Path | None = 
             _parse_profile(table["left"], f"{keypath}.left", base),
             _parse_profile(table["right"], f"{keypath}.right", base),
         )
-        return RoadCase(name, road, speeds, description)
+        return RoadCase(name, road, speeds, description, tracks="independent")
 
     body = {k: v for k, v in table.items() if k not in _CASE_KEYS}
     profile = _parse_profile(body, keypath, base)
@@ -369,7 +343,14 @@ def road_from_table(table: Mapping, keypath: str, base_dir: str | Path | None = 
             waviness=profile.waviness,
             outside=profile.outside,
         )
-    return RoadCase(name, road, speeds, description)
+    return RoadCase(
+        name,
+        road,
+        speeds,
+        description,
+        tracks=tracks,
+        correlation=float(rho) if tracks == "correlated" else None,
+    )
 
 
 def parse_roads_section(

@@ -148,3 +148,19 @@ class TwoTrackRoad:
         """Overlap of the two tracks' domains (m)."""
         a, b = self.left.domain, self.right.domain
         return (max(a[0], b[0]), min(a[1], b[1]))
+
+    @property
+    def extent(self) -> tuple[float, float] | None:
+        """Overlap of the two tracks' extents (m), ``None`` if both are infinite."""
+        exts = [p.extent for p in (self.left, self.right) if p.extent is not None]
+        if not exts:
+            return None
+        return (max(e[0] for e in exts), min(e[1] for e in exts))
+
+    @property
+    def road_kind(self) -> str | None:
+        """The tracks' :attr:`Profile.road_kind` when both agree, else ``"composite"``."""
+        kl, kr = self.left.road_kind, self.right.road_kind
+        if kl is None or kr is None:
+            return None
+        return kl if kl == kr else "composite"

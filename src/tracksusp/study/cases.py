@@ -15,9 +15,11 @@ from typing import Any
 import numpy as np
 
 from tracksusp import ride
+from tracksusp import road as _road
 from tracksusp.errors import DesignError
+from tracksusp.road import RoadCase
 from tracksusp.study.parameters import apply_design, check_speed
-from tracksusp.study.roads import SweepRoad, build_profile, with_road_values
+from tracksusp.study.roads import with_road_values
 from tracksusp.vehicle import Vehicle
 
 __all__ = ["SweepContext", "evaluate_case", "select_metrics", "DOMAINS", "MODELS"]
@@ -34,7 +36,7 @@ class SweepContext:
     ----------
     vehicle : Vehicle
         The base design (design parameters make the case's variant from it).
-    roads : dict of str to SweepRoad
+    roads : dict of str to RoadCase
         Road cases by name (the ``road`` axis picks one).
     controllers : dict of str to object
         Controller by name: ``None`` (passive), a Controller, or a factory
@@ -55,7 +57,7 @@ class SweepContext:
     """
 
     vehicle: Vehicle
-    roads: dict[str, SweepRoad]
+    roads: dict[str, RoadCase]
     controllers: dict[str, Any] = field(default_factory=dict)
     modifiers: dict = field(default_factory=dict)
     domain: str = "frequency"
@@ -78,7 +80,7 @@ def select_metrics(result: dict, patterns) -> dict:
     }
 
 
-def _case_road(ctx: SweepContext, values: dict) -> SweepRoad | None:
+def _case_road(ctx: SweepContext, values: dict) -> RoadCase | None:
     name = values.get("road")
     base = None
     if name is not None:
@@ -119,10 +121,10 @@ def evaluate_case(ctx: SweepContext, case) -> dict:
     return select_metrics(out, ctx.metrics)
 
 
-def _frequency(ctx: SweepContext, vehicle: Vehicle, road: SweepRoad, speed: float) -> dict:
-    if road.kind == "sine":
+def _frequency(ctx: SweepContext, vehicle: Vehicle, road: RoadCase, speed: float) -> dict:
+    if road.is_sine:
         return ride.sine_steady_state(vehicle, speed, road.wavelength, road.height)
-    if road.kind == "random":
+    if road.is_spectral:
         return ride.spectral_ride_metrics(vehicle, road, speed, n_points=ctx.n_points)
     raise DesignError(
         "road", road.name, "a sine or ISO 8608 road for domain='frequency' (use domain='time')"
@@ -130,10 +132,11 @@ def _frequency(ctx: SweepContext, vehicle: Vehicle, road: SweepRoad, speed: floa
 
 
 def drive_length(vehicle: Vehicle, speed: float, duration: float) -> tuple[float, float]:
-    """``(x0, length)``: CG start position and road length (m) covering a drive of ``duration``."""
-    x = vehicle.x
-    x0 = float(-x.min()) + 1.0
-    return x0, x0 + speed * duration + float(x.max()) + 1.0
+    """``(x0, length)``: CG start position and road length (m) covering a drive of ``duration``.
+
+    :func:`tracksusp.road.drive_length` on the vehicle's stations.
+    """
+    return _road.drive_length(vehicle.x, speed, duration)
 
 
 def steady_amplitudes(t: np.ndarray, signals: dict, period: float, settle: float) -> dict:
@@ -152,18 +155,18 @@ def steady_amplitudes(t: np.ndarray, signals: dict, period: float, settle: float
     return out
 
 
-def _time(ctx: SweepContext, vehicle, road: SweepRoad, speed: float, seed: int, controller) -> dict:
+def _time(ctx: SweepContext, vehicle, road: RoadCase, speed: float, seed: int, controller) -> dict:
     from tracksusp.simulate import simulate  # the time-domain engine (issue 4)
 
     x0, length = drive_length(vehicle, speed, ctx.duration)
-    profile = build_profile(road, length=length, seed=seed)
+    profile = road.realise(length=length, seed=seed)
     kwargs = dict(ctx.sim_options)
     kwargs.setdefault("start", x0)
     traj = simulate(
         vehicle, profile, speed, ctx.duration, model=ctx.model, controller=controller, **kwargs
     )
     out = ride.ride_metrics(traj, vehicle, settle=ctx.settle)
-    if road.kind == "sine":
+    if road.is_sine:
         t = np.asarray(traj.t, dtype=float)
         sig = {
             "pitch": ride._signal(traj, "pitch", "phi"),

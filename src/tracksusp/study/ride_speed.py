@@ -28,8 +28,9 @@ from tracksusp import road as _road
 from tracksusp.errors import DesignError, check_positive
 from tracksusp.metrics import ABSORBED_POWER_LIMIT_W
 from tracksusp.ride import spectral_ride_metrics
+from tracksusp.road import RoadCase, drive_length
 from tracksusp.study.executors import run_map
-from tracksusp.study.roads import SweepRoad, as_sweep_road
+from tracksusp.study.roads import as_sweep_road
 from tracksusp.vehicle import Vehicle
 
 __all__ = [
@@ -191,12 +192,10 @@ class time_domain_evaluator:  # noqa: N801 - used like a function factory
     def __call__(self, vehicle, road, speed):
         from tracksusp.ride import ride_metrics
         from tracksusp.simulate import simulate
-        from tracksusp.study.cases import drive_length
-        from tracksusp.study.roads import build_profile
 
-        sr = as_sweep_road(road) if not isinstance(road, SweepRoad) else road
-        x0, length = drive_length(vehicle, max(speed, self.max_speed), self.duration)
-        profile = build_profile(sr, length=length, seed=self.seed)
+        sr = as_sweep_road(road) if not isinstance(road, RoadCase) else road
+        x0, length = drive_length(vehicle.x, max(speed, self.max_speed), self.duration)
+        profile = sr.realise(length=length, seed=self.seed)
         ctrl = self.controller
         if ctrl is not None and not hasattr(ctrl, "force") and callable(ctrl):
             ctrl = ctrl(vehicle)
@@ -215,26 +214,20 @@ class time_domain_evaluator:  # noqa: N801 - used like a function factory
 
 def roughness_rms(road) -> float:
     """R.m.s. height (m) of a random road over its band: ``sqrt(∫ G_d dn)``."""
-    sr = road if isinstance(road, SweepRoad) else as_sweep_road(road)
-    if sr.kind != "random":
+    sr = road if isinstance(road, RoadCase) else as_sweep_road(road)
+    if not sr.is_spectral:
         raise DesignError("road", road, "a random (ISO 8608) road")
-    lo, hi = sr.band
-    w, n0 = sr.waviness, _road.ISO8608_N0
-    if abs(w - 1.0) < 1e-12:
-        var = sr.gd_n0 * n0 * math.log(hi / lo)
-    else:
-        var = sr.gd_n0 * n0**w * (hi ** (1 - w) - lo ** (1 - w)) / (1 - w)
-    return math.sqrt(var)
+    return math.sqrt(sr.variance())
 
 
 def road_for_roughness(
     rms: float, band=_road.ISO8608_BAND, waviness: float = _road.ISO8608_WAVINESS
-) -> SweepRoad:
+) -> RoadCase:
     """The ISO 8608-shaped random road of r.m.s. height ``rms`` (m) over ``band``."""
     rms = check_positive("rms", rms, "m")
-    unit = SweepRoad("unit", "random", gd_n0=1.0, band=tuple(band), waviness=waviness)
+    unit = RoadCase.iso8608("unit", gd_n0=1.0, band=tuple(band), waviness=waviness)
     gd = (rms / roughness_rms(unit)) ** 2
-    return SweepRoad(f"rms{rms:g}", "random", gd_n0=gd, band=tuple(band), waviness=waviness)
+    return RoadCase.iso8608(f"rms{rms:g}", gd_n0=gd, band=tuple(band), waviness=waviness)
 
 
 def ride_limited_speed(
@@ -252,7 +245,7 @@ def ride_limited_speed(
     Parameters
     ----------
     vehicle : Vehicle
-    road : Iso8608Road, SweepRoad, class letter or G_d(n0)
+    road : Iso8608Road, RoadCase, class letter or G_d(n0)
         The terrain (a class letter means the class's geometric-mean ``G_d(n0)``).
     criterion : Criterion or str
         Default 6 W absorbed power at the driver; strings as :meth:`Criterion.parse`.
@@ -278,13 +271,9 @@ def ride_limited_speed(
         raise DesignError("speed_range", speed_range, "(v_min, v_max) with v_min < v_max (m/s)")
     if isinstance(road, str | int | float) or isinstance(road, _road.Iso8608Road):
         road = (
-            road
-            if isinstance(road, SweepRoad)
-            else (
-                as_sweep_road(road)
-                if not isinstance(road, int | float)
-                else SweepRoad("gd", "random", gd_n0=check_positive("road", road, "m³"))
-            )
+            as_sweep_road(road)
+            if not isinstance(road, int | float)
+            else RoadCase.iso8608("gd", gd_n0=check_positive("road", road, "m³"))
         )
     evaluate = evaluate or frequency_domain_evaluator()
     calls = 0
@@ -349,7 +338,7 @@ def ride_speed_table(
     designs : Vehicle or dict of str to Vehicle
         One design or several by name.
     roads : sequence
-        Class letters (default A..H), G_d(n0) values (m³), Iso8608Road or SweepRoad objects.
+        Class letters (default A..H), G_d(n0) values (m³), Iso8608Road or RoadCase objects.
     criteria : sequence of Criterion or str
         Default :data:`DEFAULT_CRITERIA` (6 W; a_w 0.315, 0.63, 1.0 m/s²).
     speed_range, evaluate
@@ -370,7 +359,7 @@ def ride_speed_table(
     srs = []
     for r in roads:
         if isinstance(r, int | float) and not isinstance(r, bool):
-            srs.append(SweepRoad(f"gd{r:g}", "random", gd_n0=check_positive("roads", r, "m³")))
+            srs.append(RoadCase.iso8608(f"gd{r:g}", gd_n0=check_positive("roads", r, "m³")))
         else:
             srs.append(as_sweep_road(r))
     kwargs = {"speed_range": speed_range, "evaluate": evaluate}
