@@ -336,6 +336,7 @@ REFUSED = [
     ("iso:C,length=inf", "finite"),
     ("iso:C,length=-5", "positive length"),
     ("iso:C,colour=red", "unknown key 'colour'"),
+    ("iso:C,", "key=value pairs"),
     ("sine:0.1:8", "sine:h=0.1,a=8"),
     ("sine:h=0.1", "missing a="),
     ("sine:h=0.1,a=8,b=2", "unknown key 'b'"),

@@ -173,13 +173,13 @@ def parse_road(
             raise _fail(flag, text, f"{_form('sine')}: {exc.field} {exc.expected}") from None
         return RoadCase(text, road, speeds)
     if kind == "iso" and colon:
-        cls, _, more = rest.partition(",")
+        cls, comma, more = rest.partition(",")
         cls = cls.strip()
         if not cls or "=" in cls:
             raise _fail(flag, text, f"a class letter after 'iso:' ({_form('iso')})")
         if cls.upper() not in ISO8608_CLASSES:
             raise _fail(flag, text, f"an ISO 8608 class A..H after 'iso:' (got {cls!r})")
-        a = _pairs(flag, text, "iso", more.split(",")) if more.strip() else {}
+        a = _pairs(flag, text, "iso", more.split(",")) if comma else {}
         return _iso(flag, text, cls.upper(), a, speed, duration, vehicle, speeds)
     if kind == "bump" and colon:
         a = _pairs(flag, text, "bump", rest.split(","))
