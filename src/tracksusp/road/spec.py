@@ -24,21 +24,27 @@ from tracksusp.road.profile import Flat, SineRoad
 
 __all__ = ["parse_road", "ROAD_SPEC_HELP", "ROAD_SPEC_FORMS"]
 
-#: The accepted forms, one line each (SI: m; phase in degrees).
+#: The accepted forms: ``(form, meaning)`` (SI: m; phase in degrees).
 ROAD_SPEC_FORMS = (
-    "NAME                     a [roads.NAME] table of the design",
-    "iso:CLASS[,seed=N][,length=L]  ISO 8608 random road of class A..H (seed default 1; "
-    "length default: the drive)",
-    "A..H                     shorthand for iso:A .. iso:H",
-    "sine:h=H,a=A[,phase=DEG] sine road, full height H and wavelength A (m), phase (deg)",
-    "bump:h=H[,x=X][,wheel=RW]  half-round obstacle of height (= radius) H at X m (default "
-    "10), seen by a wheel of radius RW (default the vehicle's road wheel); r=H is accepted",
-    "csv:PATH                 measured profile, two columns x, height (units in the header)",
-    "flat                     flat road",
+    ("NAME", "a [roads.NAME] table of the design"),
+    (
+        "iso:CLASS[,seed=N][,length=L]",
+        "ISO 8608 random road, class A..H (seed 1; length: the drive's)",
+    ),
+    ("A .. H", "shorthand for iso:A .. iso:H"),
+    ("sine:h=H,a=A[,phase=DEG]", "sine road: full height H, wavelength A (m), phase (deg)"),
+    (
+        "bump:h=H[,x=X][,wheel=RW]",
+        "half-round, height = radius H, at X m (10); road wheel radius RW (the vehicle's)",
+    ),
+    ("csv:PATH", "measured profile: two columns x, height, units in the header"),
+    ("flat", "flat road"),
 )
 
 #: Help text of the ``--road`` grammar, shared by the commands that take a road.
-ROAD_SPEC_HELP = "road specs:\n" + "\n".join(f"  {line}" for line in ROAD_SPEC_FORMS) + "\n"
+ROAD_SPEC_HELP = "road specs:\n" + "".join(
+    f"  {form}\n      {meaning}\n" for form, meaning in ROAD_SPEC_FORMS
+)
 
 _SHORT = "NAME, iso:C[,seed=N][,length=L], A..H, sine:h=H,a=A[,phase=DEG], bump:h=H[,x=X][,wheel=RW], csv:PATH or flat"
 
