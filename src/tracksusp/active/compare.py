@@ -27,6 +27,7 @@ passive vehicle on the same road and speed, ``pitch_acc_reduction`` and
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -38,6 +39,7 @@ from scipy import signal as _signal
 from tracksusp.active.base import Controller, Passive
 from tracksusp.active.spec import controllers_for, default_wheels
 from tracksusp.errors import DesignError, NumericalError, check_positive
+from tracksusp.road import RoadCase
 from tracksusp.vehicle import Vehicle
 
 __all__ = [
@@ -80,15 +82,8 @@ COLUMNS = (
 KEPT_SIGNALS = ("phi", "phi_acc", "z_acc", "acc_driver")
 
 
-@dataclass(frozen=True)
-class RoadSpec:
-    """One road of the comparison: a name, a profile and the speeds to drive it at (m/s)."""
-
-    name: str
-    road: object
-    speeds: tuple[float, ...]
-    kind: str = "random"  # "sine", "random" or "obstacle"
-    end: float = math.inf  # road position (m) past which nothing happens (obstacles)
+#: Kept for compatibility: a comparison road is a :class:`tracksusp.road.RoadCase`.
+RoadSpec = RoadCase
 
 
 @dataclass
@@ -105,23 +100,6 @@ class ComparisonRun:
     settle: float = 0.0
 
 
-def _kind(road) -> str:
-    name = type(road).__name__
-    if name == "SineRoad":
-        return "sine"
-    if name in ("Iso8608Road", "MeasuredProfile", "TwoTrackRoad"):
-        return "random"
-    return "obstacle"
-
-
-def _end(road) -> float:
-    sup = getattr(road, "support", None)
-    if sup is not None:
-        return float(sup[1])
-    pos = getattr(road, "position", None)
-    return float(pos) + 1.0 if pos is not None else math.inf
-
-
 def pitch_resonance_speed(vehicle: Vehicle, wavelength: float, wheels: str = "rigid") -> float:
     """Speed (m/s) at which a sine road of ``wavelength`` (m) excites the pitch mode."""
     from tracksusp.bands import resonance_speeds
@@ -132,7 +110,7 @@ def pitch_resonance_speed(vehicle: Vehicle, wavelength: float, wheels: str = "ri
     raise NumericalError("no pitch mode found")
 
 
-def default_cases(vehicle: Vehicle, wheels: str = "rigid") -> list[RoadSpec]:
+def default_cases(vehicle: Vehicle, wheels: str = "rigid") -> list[RoadCase]:
     """The comparison's default roads (see the module docstring).
 
     Uses the design's ``[roads]`` cases: its first sine road (at the pitch resonance speed),
@@ -147,45 +125,42 @@ def default_cases(vehicle: Vehicle, wheels: str = "rigid") -> list[RoadSpec]:
     sine = obstacle = None
     by_class: dict[str, object] = {}
     for case in cases.values():
-        road = case.road
-        k = _kind(road)
-        if k == "sine" and sine is None:
+        if case.is_sine and sine is None:
             sine = case
-        elif k == "obstacle" and obstacle is None and case.speeds:
+        elif case.kind == "obstacle" and obstacle is None and case.speeds:
             obstacle = case
-        elif type(road).__name__ == "Iso8608Road" and road.road_class in ("C", "D"):
-            by_class.setdefault(road.road_class, case)
+        elif case.is_spectral and case.road_class in ("C", "D"):
+            by_class.setdefault(case.road_class, case)
     out = []
     if sine is not None:
         road, name = sine.road, sine.name
     else:
         road, name = SineRoad(0.1, 8.0), "sine_8m"
     v_res = pitch_resonance_speed(vehicle, road.wavelength, wheels)
-    out.append(RoadSpec(f"{name}@pitch_resonance", road, (v_res,), "sine"))
+    out.append(RoadCase(f"{name}@pitch_resonance", road, (v_res,)))
     defaults = {"C": (1, (20 / 3.6, 40 / 3.6)), "D": (2, (15 / 3.6, 30 / 3.6))}
     for cls, (seed, speeds) in defaults.items():
         case = by_class.get(cls)
         if case is not None and case.speeds:
-            out.append(RoadSpec(case.name, case.road, tuple(case.speeds[:2]), "random"))
+            out.append(RoadCase(case.name, case.road, tuple(case.speeds[:2])))
         else:
             out.append(
-                RoadSpec(f"class_{cls.lower()}", Iso8608Road(cls, 1500.0, seed=seed), speeds)
+                RoadCase(f"class_{cls.lower()}", Iso8608Road(cls, 1500.0, seed=seed), speeds)
             )
     if obstacle is not None:
-        road = obstacle.road
-        out.append(RoadSpec(obstacle.name, road, (obstacle.speeds[0],), "obstacle", _end(road)))
+        out.append(RoadCase(obstacle.name, obstacle.road, (obstacle.speeds[0],)))
     else:
         road = HalfRound(0.15, 10.0, wheel_radius=0.305)
-        out.append(RoadSpec("bump", road, (10 / 3.6,), "obstacle", _end(road)))
+        out.append(RoadCase("bump", road, (10 / 3.6,)))
     return out
 
 
-def _as_cases(roads, speeds, vehicle, wheels) -> list[RoadSpec]:
+def _as_cases(roads, speeds, vehicle, wheels) -> list[RoadCase]:
     if roads is None:
         cases = default_cases(vehicle, wheels)
         if speeds is not None:
             sp = _speeds(speeds)
-            cases = [RoadSpec(c.name, c.road, sp, c.kind, c.end) for c in cases]
+            cases = [dataclasses.replace(c, speeds=sp) for c in cases]
         return cases
     from tracksusp.road import Profile, TwoTrackRoad
 
@@ -198,7 +173,7 @@ def _as_cases(roads, speeds, vehicle, wheels) -> list[RoadSpec]:
     design_cases = dict(vehicle.extras.get("roads") or {}) if vehicle.extras else {}
     out = []
     for j, (name, r) in enumerate(items):
-        if isinstance(r, RoadSpec):
+        if isinstance(r, RoadCase) and speeds is None and name is None:
             out.append(r)
             continue
         if isinstance(r, str):
@@ -215,7 +190,7 @@ def _as_cases(roads, speeds, vehicle, wheels) -> list[RoadSpec]:
         sp = _speeds(speeds) if speeds is not None else own
         if not sp:
             raise DesignError("speeds", None, f"speeds (m/s) for road {name!r}")
-        out.append(RoadSpec(name, prof, sp, _kind(prof), _end(prof)))
+        out.append(RoadCase(name, prof, sp))
     return out
 
 
@@ -224,21 +199,6 @@ def _speeds(speeds) -> tuple[float, ...]:
     if arr.size == 0 or not np.all(np.isfinite(arr)) or np.any(arr <= 0):
         raise DesignError("speeds", speeds, "positive speeds (m/s)")
     return tuple(float(s) for s in arr)
-
-
-def _duration(case: RoadSpec, speed: float, duration, quick: bool, vehicle: Vehicle) -> float:
-    if duration is not None:
-        return check_positive("duration", duration, "s")
-    if case.kind == "obstacle" and math.isfinite(case.end):
-        span = case.end + float(np.max(vehicle.x) - np.min(vehicle.x))
-        return float(np.ceil((span / speed + (3.0 if quick else 5.0)) / 0.02) * 0.02)
-    return 8.0 if quick else 25.0
-
-
-def _settle(case: RoadSpec, settle) -> float:
-    if settle is not None:
-        return float(settle)
-    return 4.0 if case.kind == "sine" else 0.0 if case.kind == "obstacle" else 2.0
 
 
 def run_comparison(
@@ -266,8 +226,11 @@ def run_comparison(
     runs = []
     for case in cases:
         for v in case.speeds:
-            T = _duration(case, v, duration, quick, vehicle)
-            s = min(_settle(case, settle), 0.5 * T)
+            if duration is not None:
+                T = check_positive("duration", duration, "s")
+            else:
+                T = case.duration(v, float(np.max(vehicle.x) - np.min(vehicle.x)), quick)
+            s = case.settle(T) if settle is None else min(float(settle), 0.5 * T)
             for cname, c in ctrls.items():
                 traj = simulate(
                     vehicle,
