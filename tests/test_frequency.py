@@ -32,8 +32,8 @@ from tracksusp.frequency import (
     transmissibility,
 )
 from tracksusp.geometry import hull_geometry
+from tracksusp.linear.phasor import road_phasor
 from tracksusp.lti import hull_model
-from tracksusp.road_phasor import road_phasor
 from tracksusp.vehicle import with_dampers_on
 
 TWO_PI = 2 * math.pi

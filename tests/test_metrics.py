@@ -45,6 +45,8 @@ from scipy.integrate import trapezoid
 
 from tracksusp import metrics as m
 from tracksusp.errors import DesignError
+from tracksusp.ride.filters import discrete_sections
+from tracksusp.ride.iso2631 import _weighting_section_coeffs
 
 # --------------------------------------------------------------------------------------------
 # Reference tables
@@ -270,7 +272,7 @@ def test_discretisation_80hz_band_as_documented():
 def test_discrete_filter_corners_are_exact_after_prewarping():
     # Tustin pre-warped at f2 puts the upper band limit at exactly -3 dB even near Nyquist
     fs = 250.0
-    sections = m._discrete_sections(m._weighting_section_coeffs("Wk"), 1.0 / fs, "Wk")
+    sections = discrete_sections(_weighting_section_coeffs("Wk"), 1.0 / fs, "Wk")
     lowpass = sections[1]
     assert abs(lowpass(np.exp(2j * np.pi * 100.0 / fs))) == pytest.approx(
         1 / math.sqrt(2), rel=1e-9

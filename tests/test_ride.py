@@ -15,10 +15,11 @@ from hypothesis import strategies as st
 
 from tracksusp import analytic, metrics
 from tracksusp.errors import DesignError
-from tracksusp.lti import hull_model
+from tracksusp.linear.phasor import road_phasors
+from tracksusp.lti import hull_matrices, hull_model
 from tracksusp.ride import (
-    _phasors,
     output_psd,
+    phasors,
     ride_metrics,
     sine_steady_state,
     spectral_ride_metrics,
@@ -160,12 +161,13 @@ def test_bad_trajectory_input(vehicle):
 # frequency route
 # ---------------------------------------------------------------------------------------------
 def test_phasors_equal_the_state_space_frequency_response(vehicle):
-    """The batched second-order solve equals C(jωI−A)⁻¹B + D of hull_model on [ŵ, jωŵ]."""
+    """The ride route's phasors (the one modal solver, every output at once) equal
+    C(jωI−A)⁻¹B + D of hull_model on [ŵ, jωŵ], and one road_response call per output."""
     sys = hull_model(vehicle)
     V = 9.0
     n = np.array([0.03, 0.2, 0.9])
     names = ["pitch", "bounce", "pitch_acc", "acc_driver", "defl[1]", "defl[4]"]
-    H = _phasors(vehicle, V, n, names)
+    H = phasors(vehicle, V, n, names)
     labels = list(sys.output_labels)
     rows = {"pitch": "phi", "bounce": "z", "pitch_acc": "phi_acc"}
     for k, nk in enumerate(n):
@@ -176,14 +178,38 @@ def test_phasors_equal_the_state_space_frequency_response(vehicle):
         for name in names:
             ref = y[labels.index(rows.get(name, name))]
             assert H[name][k] == pytest.approx(ref, rel=1e-9, abs=1e-14)
-    # and tracksusp.frequency.road_response (modal evaluation) gives the same phasors
-    R = _phasors(vehicle, V, n, names, method="road_response")
+    # the same solver one output at a time (tracksusp.frequency.road_response)
+    R = phasors(vehicle, V, n, names, method="road_response")
     for name in names:
-        np.testing.assert_allclose(R[name], H[name], rtol=1e-9, atol=1e-14)
+        np.testing.assert_allclose(R[name], H[name], rtol=1e-12, atol=1e-15)
     spec_b = spectral_ride_metrics(vehicle, "C", V, n_points=200)
     spec_r = spectral_ride_metrics(vehicle, "C", V, n_points=200, method="road_response")
     for key, value in spec_b.items():
         assert spec_r[key] == pytest.approx(value, rel=1e-9), key
+
+
+def test_phasors_match_an_independent_second_order_solve(vehicle):
+    """(−ω²M + jωD + K)·p̂ = (Bw + jω·Bwd)·ŵ solved directly gives the ride route's phasors."""
+    hm = hull_matrices(vehicle)
+    V = 7.0
+    n = np.geomspace(0.011, 2.83, 40)
+    omega = 2 * math.pi * V * n
+    what = np.exp(2j * math.pi * n[:, None] * vehicle.x[None, :])
+    Z = -(omega**2)[:, None, None] * hm.M + 1j * omega[:, None, None] * hm.D + hm.K
+    rhs = what @ hm.Bw.T + (1j * omega[:, None] * what) @ hm.Bwd.T
+    p = np.linalg.solve(Z, rhs[..., None])[..., 0]
+    driver = next(c for c in vehicle.crew if c.name == "driver")
+    want = {
+        "bounce": p[:, 0],
+        "pitch": p[:, 1],
+        "pitch_rate": 1j * omega * p[:, 1],
+        "bounce_acc": -(omega**2) * p[:, 0],
+        "acc_driver": -(omega**2) * (p[:, 0] + driver.x * p[:, 1]),
+        "defl[2]": p @ hm.geometry.G[1] - what[:, 1],
+    }
+    got = road_phasors(vehicle, list(want), V, 1.0 / n)
+    for name, ref in want.items():
+        np.testing.assert_allclose(got[name], ref, rtol=1e-9, atol=1e-12 * np.abs(ref).max())
 
 
 def test_sine_steady_state_equals_the_paper_for_a_symmetric_layout():
@@ -205,7 +231,7 @@ def test_spectral_variance_is_the_sum_over_the_road_lines(vehicle):
     n, amp, _ = road.components()
     V = 8.0
     names = ["pitch", "acc_driver", "defl[1]"]
-    H = _phasors(vehicle, V, n, names)
+    H = phasors(vehicle, V, n, names)
     spec = spectral_ride_metrics(vehicle, road, V, n_points=3000)
     for name in names:
         lines = float(np.sum(np.abs(H[name]) ** 2 * amp**2 / 2))

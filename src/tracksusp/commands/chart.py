@@ -4,9 +4,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
-from tracksusp.bands import critical_speed_bands, resonance_speeds, response_map
 from tracksusp.commands._common import (
     add_command,
     add_design_argument,
@@ -16,8 +13,9 @@ from tracksusp.commands._common import (
 )
 from tracksusp.errors import DesignError, check_positive
 from tracksusp.fileio import atomic_path
-from tracksusp.frequency import as_model, output_names
-from tracksusp.modal import modes
+from tracksusp.linear.cases import as_model
+from tracksusp.linear.charts import avoidance_chart_data, avoidance_chart_maps
+from tracksusp.linear.outputs import output_names
 
 EXAMPLES = """  tracksusp chart --height 0.1 --limit-pitch-deg 3 -o chart.png
   tracksusp chart --height 0.1 --limit-pitch-deg 3 --limit-acc 2.5 --wavelengths 2:40 --max-speed-kmh 70
@@ -87,86 +85,6 @@ def register(sub) -> None:
     p.add_argument("--json", action="store_true", help="machine-readable output")
 
 
-def _mode_keys(names) -> list[str]:
-    """Unique keys: ``pitch``, ``bounce``; repeated names numbered (``wheel_hop1``...)."""
-    seen: dict[str, int] = {}
-    keys = []
-    for n in names:
-        seen[n] = seen.get(n, 0) + 1
-        keys.append(n if names.count(n) == 1 else f"{n}{seen[n]}")
-    return keys
-
-
-def _kmh(pairs):
-    return [[3.6 * lo, 3.6 * hi] for lo, hi in pairs]
-
-
-def chart_data(
-    vehicle,
-    wavelengths,
-    height,
-    limits: dict,
-    max_speed,
-    model,
-) -> dict:
-    """Resonance speeds and speed bands per wavelength (the numbers ``tracksusp chart`` prints).
-
-    ``limits`` maps output names (``"pitch"``, ``"acc_driver"``, ``"travel"``) to SI limits.
-    """
-    res = resonance_speeds(vehicle, wavelengths, model)
-    bands = {
-        out: critical_speed_bands(vehicle, wavelengths, height, lim, out, max_speed, model)
-        for out, lim in limits.items()
-    }
-    keys = _mode_keys([r.mode for r in res])
-    rows = []
-    for j, lam in enumerate(wavelengths):
-        row = {
-            "wavelength_m": float(lam),
-            "resonance_speeds_kmh": {
-                key: 3.6 * float(np.atleast_1d(r.speed)[j])
-                for key, r in zip(keys, res, strict=True)
-            },
-            "damped_resonance_speeds_kmh": {
-                key: 3.6 * float(np.atleast_1d(r.damped_speed)[j])
-                for key, r in zip(keys, res, strict=True)
-            },
-        }
-        for out, bl in bands.items():
-            b = bl[j]
-            row[out] = {
-                "limit": b.limit,
-                "unit": b.unit,
-                "forbidden_kmh": _kmh(b.forbidden),
-                "admissible_kmh": _kmh(b.admissible),
-                "forbidden_m_s": [list(x) for x in b.forbidden],
-                "admissible_m_s": [list(x) for x in b.admissible],
-                "peak_amplitude": b.peak_amplitude,
-                "peak_speed_kmh": 3.6 * b.peak_speed,
-            }
-        rows.append(row)
-    return {
-        "design": vehicle.name,
-        "model": model.label,
-        "height_m": height,
-        "road_amplitude_m": height / 2,
-        "max_speed_kmh": 3.6 * max_speed,
-        "limits": limits,
-        "modes": [
-            {
-                "mode": m.name,
-                "natural_frequency_hz": m.frequency_hz,
-                "damped_frequency_hz": m.damped_frequency_hz,
-                "damping_ratio": m.damping_ratio,
-            }
-            for m in modes(vehicle, model.dofs, model.wheels)
-        ],
-        "resonance_speed_note": "V = f_n·λ with f_n the undamped natural frequency |λ_i|/2π of "
-        "the coupled model; damped_resonance_speeds use f_d = Im λ_i/2π",
-        "wavelengths": rows,
-    }, bands
-
-
 def _fmt_bands(pairs) -> str:
     if not pairs:
         return "none"
@@ -187,21 +105,11 @@ def run(args) -> int:
         limits["acc_driver"] = check_positive("--limit-acc", args.limit_acc, "m/s²")
     if args.limit_travel is not None:
         limits["travel"] = check_positive("--limit-travel", args.limit_travel, "fraction")
-    data, bands = chart_data(vehicle, lam, h, limits, vmax, model)
+    data, bands = avoidance_chart_data(vehicle, lam, h, limits, vmax, model)
     if args.output:
-        from tracksusp.plots.frequency import plot_avoidance_chart
+        from tracksusp.plots.frequency import plot_avoidance_chart  # matplotlib: only for -o
 
-        lo, hi = float(lam.min()), float(lam.max())
-        if hi <= lo:
-            lo, hi = 0.5 * lo, 1.5 * hi
-        grid_lam = np.linspace(lo, hi, 241)
-        grid_v = np.linspace(0.0, vmax, 241)
-        maps, map_bands = [], []
-        panel_outputs = ["pitch"] + (["acc_driver"] if "acc_driver" in names else [])
-        panel_outputs += [o for o in limits if o not in panel_outputs]
-        for out in panel_outputs:
-            maps.append(response_map(vehicle, grid_v, grid_lam, h, out, model, limits.get(out)))
-            map_bands.append(bands.get(out, ()))
+        maps, map_bands = avoidance_chart_maps(vehicle, lam, h, limits, vmax, model, bands)
         fig = plot_avoidance_chart(maps, map_bands)
         with atomic_path(args.output) as tmp:
             fig.savefig(tmp, dpi=120)

@@ -2,11 +2,8 @@
 
 from __future__ import annotations
 
-import math
-
-from tracksusp import analytic
 from tracksusp.commands._common import add_command, add_design_argument, load_vehicle, print_json
-from tracksusp.modal import modes
+from tracksusp.linear.summary import natural_frequencies_summary
 
 EXAMPLES = """  tracksusp info
   tracksusp info designs/m113_soft.toml --decrement 4
@@ -29,52 +26,9 @@ def register(sub) -> None:
     p.add_argument("--json", action="store_true", help="machine-readable output")
 
 
-def info(vehicle, decrement=None) -> dict:
-    """The numbers ``tracksusp info`` prints, as a dict (SI and Hz)."""
-    coupled = modes(vehicle)
-    out = {
-        "design": vehicle.name,
-        "paper": {
-            "pitch_natural_frequency_hz": analytic.pitch_natural_frequency(vehicle) / (2 * math.pi),
-            "bounce_natural_frequency_hz": analytic.bounce_natural_frequency(vehicle)
-            / (2 * math.pi),
-            "pitch_damping_rate_per_s": analytic.pitch_damping_rate(vehicle),
-            "pitch_damping_ratio": analytic.pitch_damping_rate(vehicle)
-            / analytic.pitch_natural_frequency(vehicle),
-            "coefficients": analytic.coefficients(vehicle).__dict__,
-        },
-        "coupled_undamped_hz": [
-            w / (2 * math.pi) for w in analytic.coupled_natural_frequencies(vehicle)
-        ],
-        "coupled_modes": [
-            {
-                "mode": m.name,
-                "natural_frequency_hz": m.frequency_hz,
-                "damped_frequency_hz": m.damped_frequency_hz,
-                "damping_ratio": m.damping_ratio,
-            }
-            for m in coupled
-        ],
-        "static_deflection_m": vehicle.static_deflection,
-        "damper_stations": list(vehicle.damper_stations),
-    }
-    try:
-        out["paper"]["pitch_damped_frequency_hz"] = analytic.pitch_damped_frequency(vehicle) / (
-            2 * math.pi
-        )
-    except ValueError:
-        out["paper"]["pitch_damped_frequency_hz"] = None
-    if decrement is not None:
-        out["decrement"] = {
-            "delta": decrement,
-            "damper_coefficient_Ns_per_m": analytic.damping_from_decrement(vehicle, decrement),
-        }
-    return out
-
-
 def run(args) -> int:
     vehicle = load_vehicle(args)
-    data = info(vehicle, args.decrement)
+    data = natural_frequencies_summary(vehicle, args.decrement)
     if args.json:
         print_json(data)
         return 0

@@ -4,9 +4,6 @@ from __future__ import annotations
 
 import csv
 import io
-import math
-
-import numpy as np
 
 from tracksusp.commands._common import (
     add_command,
@@ -17,7 +14,8 @@ from tracksusp.commands._common import (
 )
 from tracksusp.errors import check_positive
 from tracksusp.fileio import atomic_path, atomic_write_text
-from tracksusp.frequency import as_model, output_unit, road_response, speed_sweep, transmissibility
+from tracksusp.linear.cases import as_model
+from tracksusp.linear.transmissibility import response_table, speed_sweep, transmissibility
 
 EXAMPLES = """  tracksusp response --speed-kmh 20 --wavelength 2:40
   tracksusp response --speed-kmh 10,30,50 --wavelength 2:40:200 --plot pitch.png
@@ -73,42 +71,6 @@ def register(sub) -> None:
     out.add_argument("--plot", metavar="FILE", default=None, help="write a figure (PNG, PDF, SVG)")
 
 
-def response_table(vehicle, speeds_kmh, wavelengths, output, model, height=None) -> dict:
-    """The numbers ``tracksusp response`` prints: one row per (speed, wavelength)."""
-    V = np.asarray(speeds_kmh, float) / 3.6
-    lam = np.asarray(wavelengths, float)
-    H = road_response(vehicle, V[:, None], lam[None, :], output, model)
-    unit = output_unit(output)
-    rows = []
-    for i, v in enumerate(V):
-        for j, lj in enumerate(lam):
-            h = complex(H[i, j])
-            row = {
-                "speed_kmh": float(speeds_kmh[i]),
-                "wavelength_m": float(lj),
-                "frequency_hz": float(v / lj),
-                "magnitude": abs(h),
-                "phase_deg": math.degrees(math.atan2(h.imag, h.real)),
-                "real": h.real,
-                "imag": h.imag,
-            }
-            if height is not None:
-                row["amplitude"] = abs(h) * height / 2
-                if unit == "rad":
-                    row["amplitude_deg"] = math.degrees(abs(h) * height / 2)
-            rows.append(row)
-    return {
-        "design": vehicle.name,
-        "output": output,
-        "unit": f"{unit}/m",
-        "amplitude_unit": unit,
-        "model": model.label,
-        "height_m": height,
-        "phase_reference": "road height under the CG; y(t) = A|H| sin(wt + phase)",
-        "rows": rows,
-    }
-
-
 def _csv_text(table) -> str:
     buf = io.StringIO()
     rows = table["rows"]
@@ -133,7 +95,7 @@ def run(args) -> int:
         print(f"wrote {args.csv} ({len(table['rows'])} rows)")
         return 0
     if args.plot:
-        from tracksusp.plots.frequency import plot_transmissibility
+        from tracksusp.plots.frequency import plot_transmissibility  # matplotlib: only for --plot
 
         if len(lam) > 1:
             curves = [

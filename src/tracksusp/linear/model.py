@@ -3,12 +3,13 @@
 :func:`linear_model` returns the cached :class:`LinearModel` of a vehicle for a choice of
 degrees of freedom, wheel model and actuated stations. It holds everything the linear
 analyses need and computes each piece once, on first use: the second-order matrices
-(:func:`tracksusp.lti.hull_matrices`), the named ``control.StateSpace``
-(:func:`tracksusp.lti.hull_model`), its input split (road height, road velocity, actuator
-force), the eigen-decomposition of the state matrix and the static equilibrium under gravity.
-Every frequency-domain function (modes, phasors, transmissibility, speed bands, maps, the
-spectral ride route) takes or builds a :class:`LinearModel`, so one chart makes one
-eigen-decomposition (:data:`EIGEN_DECOMPOSITIONS` counts them; a test checks it).
+(:func:`tracksusp.linear.hull.hull_matrices`), the named ``control.StateSpace`` built from
+them (:func:`tracksusp.linear.hull.hull_state_space`, the system of ``hull_model``), its input
+split (road height, road velocity, actuator force), the eigen-decomposition of the state
+matrix and the static equilibrium under gravity. Every frequency-domain function (modes,
+phasors, transmissibility, speed bands, maps, the spectral ride route) takes or builds a
+:class:`LinearModel`, so one chart makes one eigen-decomposition (:data:`EIGEN_DECOMPOSITIONS`
+counts them; tests/test_linear_model.py checks it).
 
 Vehicles are frozen dataclasses, hashable by value (``extras`` excluded), so the cache key is
 the vehicle itself: a changed vehicle is a new model.
@@ -24,7 +25,12 @@ import numpy as np
 
 from tracksusp.errors import DesignError
 from tracksusp.geometry import DOF_SETS, HullGeometry
-from tracksusp.lti import HullMatrices, actuated_stations, hull_matrices, hull_model
+from tracksusp.linear.hull import (
+    HullMatrices,
+    actuated_stations,
+    hull_matrices,
+    hull_state_space,
+)
 from tracksusp.vehicle import GRAVITY, Vehicle
 
 __all__ = [
@@ -116,6 +122,15 @@ class LinearModel:
             self._cache[key] = build()
         return self._cache[key]
 
+    def memo(self, key, build):
+        """``build()`` once per ``key`` for this model, then the stored result.
+
+        For results derived from the model alone (the modal form of a phasor, the modes), so
+        that analyses sharing a model share them. ``key`` must be hashable and should start
+        with the name of the module using it.
+        """
+        return self._once(("memo", key), build)
+
     # -- structure -----------------------------------------------------------------------
     @property
     def matrices(self) -> HullMatrices:
@@ -137,11 +152,9 @@ class LinearModel:
 
     @property
     def system(self) -> control.StateSpace:
-        """The named ``control.StateSpace`` of :func:`tracksusp.lti.hull_model`."""
-        return self._once(
-            "system",
-            lambda: hull_model(self.vehicle, self.dofs, self.wheels, self.actuators or False),
-        )
+        """The named ``control.StateSpace`` of :func:`tracksusp.lti.hull_model`, built from
+        :attr:`matrices`."""
+        return self._once("system", lambda: hull_state_space(self.vehicle, self.matrices))
 
     @property
     def A(self) -> np.ndarray:

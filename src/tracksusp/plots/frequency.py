@@ -14,8 +14,8 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import NullFormatter
 
-from tracksusp.bands import ResponseMap, SpeedBands
-from tracksusp.frequency import Transmissibility
+from tracksusp.linear.bands import ResponseMap, SpeedBands
+from tracksusp.linear.transmissibility import Transmissibility
 
 __all__ = ["display_unit", "plot_transmissibility", "plot_bode", "plot_avoidance_chart"]
 
