@@ -16,6 +16,7 @@ from tracksusp.errors import DesignError
 from tracksusp.linear import eigen_decompositions, linear_model
 from tracksusp.linear.charts import avoidance_chart_data, avoidance_chart_maps
 from tracksusp.linear.modes import modes
+from tracksusp.linear.phasor import road_phasor, road_phasors
 from tracksusp.vehicle import GRAVITY, scale_stiffness
 
 _FRESH = itertools.count(1)
@@ -161,3 +162,17 @@ def test_roll_static_equilibrium_is_level(vehicle):
     assert abs(eq.q[2]) < 1e-12
     np.testing.assert_allclose(eq.contact_force, np.concatenate([force, force]), rtol=1e-12)
     assert eq.contact_force.sum() == pytest.approx(vehicle.sprung_mass * GRAVITY, rel=1e-12)
+
+
+def test_grid_terms_are_kept_and_give_the_same_phasors(vehicle):
+    """The spectral route's grid path (one speed over a wavenumber grid, its terms kept with the
+    phasor) equals the direct evaluation, output by output."""
+    names = ["pitch", "bounce_acc", "acc_driver", "defl[3]"]
+    lam = 1.0 / np.geomspace(0.011, 2.83, 50)
+    a = road_phasors(vehicle, names, 7.0, lam)
+    b = road_phasors(vehicle, names, 11.0, lam)
+    ph = road_phasor(vehicle, tuple(names))
+    assert len(ph._grids) == 1  # both speeds used one set of grid terms
+    for name in names:
+        np.testing.assert_array_equal(a[name], frequency.road_response(vehicle, 7.0, lam, name))
+        np.testing.assert_array_equal(b[name], frequency.road_response(vehicle, 11.0, lam, name))

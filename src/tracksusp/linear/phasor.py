@@ -54,6 +54,8 @@ __all__ = [
 
 #: Above this condition number of the eigenvector matrix the batched solves are used.
 MODAL_CONDITION_LIMIT = 1e8
+#: Wavenumber grids whose precomputed terms a phasor keeps (:meth:`RoadPhasor.on_grid`).
+GRID_CACHE = 2
 _TWO_PI = 2.0 * np.pi
 
 
@@ -139,6 +141,7 @@ class RoadPhasor:
             method == "auto" and not eig.condition > MODAL_CONDITION_LIMIT
         )
         self.method = "modal" if modal else "solve"
+        self._grids: dict = {}
         if self.method == "modal":
             Vinv = eig.inverse
             q = C @ V  # (p, n)
@@ -194,21 +197,37 @@ class RoadPhasor:
         e = np.asarray(e, dtype=complex)
         if self.method == "solve":
             return lambda omega: self._solve(np.asarray(omega, dtype=float), e)
-        h = np.einsum("...c,pnc->...pn", e, self._Rw)  # (*Sk, p, n)
+        lam = self._lam[self._active]
+        # residues of the active modes, mode first so that each mode's block is contiguous
+        h = np.einsum("...c,pnc->n...p", e, self._Rw[:, self._active, :])  # (m, *Sk, p)
         const = np.einsum("...c,pc->...p", e, self._Rc)  # (*Sk, p)
         dvel = np.einsum("...c,pc->...p", e, self.Dwd)  # (*Sk, p)
-        lam = self._lam
-        active = self._active
 
         def evaluate(omega):
             jw = 1j * np.asarray(omega, dtype=float)[..., None]  # (*S, 1)
             out = const + jw * dvel
             with np.errstate(divide="ignore", invalid="ignore"):
-                for i in active:
-                    out = out + h[..., i] / (jw - lam[i])
+                for i in range(len(lam)):
+                    out = out + h[i] / (jw - lam[i])
             return out
 
         return evaluate
+
+    def on_grid(self, k):
+        """:meth:`at_wavenumber` for a 1-D grid of wavenumbers, kept for the grid's next use.
+
+        The spectral ride route evaluates one grid of wavenumbers (the road's band) at many
+        speeds; the wavelength-dependent terms are computed once per grid and phasor (the last
+        :data:`GRID_CACHE` grids are kept).
+        """
+        k = np.ascontiguousarray(k, dtype=float)
+        key = k.tobytes()
+        grids = self._grids
+        if key not in grids:
+            if len(grids) >= GRID_CACHE:
+                grids.pop(next(iter(grids)))
+            grids[key] = self.at_wavenumber(k)
+        return grids[key]
 
     def __call__(self, omega, k) -> np.ndarray:
         """Phasors per unit road amplitude, shape ``broadcast(omega, k) + (n_rows,)``."""
@@ -317,4 +336,6 @@ def road_phasors(system, outputs, speed, wavelength, model=None, method="auto") 
     lam = check_array("wavelength", wavelength, "m", positive=True)
     ph = road_phasor(system, outputs, model, method)
     k = _TWO_PI / lam
+    if V.ndim == 0 and k.ndim == 1:  # one speed over a grid (the spectral route): reuse the grid
+        return ph.split(ph.on_grid(k)(k * V))
     return ph.split(ph(k * V, k))

@@ -222,30 +222,40 @@ def spectral_ride_metrics(
     names += [f"defl[{i}]" for i in range(1, vehicle.n_stations + 1)]
     H = phasors(lm, speed, n, names, method)
     out: dict[str, float] = {}
-
-    def var(h):
-        return float(trapezoid(np.abs(h) ** 2 * g, f))
-
+    stations = vehicle.stations
+    omega = 2.0 * math.pi * f
+    # every variance in one trapezoidal integral: outputs, then station forces
+    force = [
+        -(st.stiffness + 1j * omega * st.damping) * H[f"defl[{i}]"]
+        for i, st in enumerate(stations, start=1)
+    ]
+    rows = np.stack([H[name] for name in names] + force)
+    S = np.abs(rows) ** 2 * g  # one-sided PSDs, shape (n_rows, n_points)
+    var = dict(
+        zip(
+            names + [f"force[{i}]" for i in range(1, len(stations) + 1)],
+            trapezoid(S, f, axis=-1).tolist(),
+            strict=True,
+        )
+    )
     for name in SPECTRAL_OUTPUTS:
-        out[f"{name}_rms"] = math.sqrt(var(H[name]))
+        out[f"{name}_rms"] = math.sqrt(var[name])
     for c in vehicle.crew:
-        s_acc = np.abs(H[f"acc_{c.name}"]) ** 2 * g
-        out[f"acc_{c.name}_rms"] = math.sqrt(float(trapezoid(s_acc, f)))
+        key = f"acc_{c.name}"
+        s_acc = S[names.index(key)]
+        out[f"{key}_rms"] = math.sqrt(var[key])
         out[f"aw_{c.name}"] = weighted_rms_from_psd(f, s_acc, "Wk")
         out[f"absorbed_power_{c.name}"] = absorbed_power_from_psd(f, s_acc)
     loads = static_station_loads(vehicle)
     uses, lfr = [], []
-    omega = 2.0 * math.pi * f
-    for i, st in enumerate(vehicle.stations, start=1):
-        h = H[f"defl[{i}]"]
-        s = math.sqrt(var(h))
+    for i, st in enumerate(stations, start=1):
+        s = math.sqrt(var[f"defl[{i}]"])
         out[f"defl_rms[{i}]"] = s
         use = sigma * s / min(st.jounce_travel, st.rebound_travel)
         out[f"stroke_use[{i}]"] = use
         uses.append(use)
-        force = -(st.stiffness + 1j * omega * st.damping) * h
         if loads[i - 1] > 0:
-            lfr.append(math.sqrt(var(force)) / loads[i - 1])
+            lfr.append(math.sqrt(var[f"force[{i}]"]) / loads[i - 1])
     out["stroke_use"] = max(uses)
     if lfr:
         out["load_factor_rms"] = max(lfr)
