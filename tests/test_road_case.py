@@ -42,6 +42,7 @@ def test_every_profile_class_declares_its_kind():
         R.SineRoad: "sine",
         R.Iso8608Road: "random",
         R.MeasuredProfile: "measured",
+        R.CrgRoad: "measured",
         R.HalfRound: "obstacle",
         R.TrapezoidalBump: "obstacle",
         R.Step: "obstacle",

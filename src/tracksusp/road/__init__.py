@@ -68,6 +68,8 @@ from tracksusp.road.case import (
     obstacle_end,
     road_kind,
 )
+from tracksusp.road.crg import CrgData, CrgRoad, read_crg
+from tracksusp.road.envelope import envelope_heights, wheel_envelope
 from tracksusp.road.excitation import (
     Excitation,
     TwoTrackExcitation,
@@ -114,6 +116,11 @@ __all__ = [
     "Ramp",
     "Pothole",
     "MeasuredProfile",
+    "CrgRoad",
+    "CrgData",
+    "read_crg",
+    "wheel_envelope",
+    "envelope_heights",
     "TwoTrackRoad",
     "Excitation",
     "TwoTrackExcitation",
