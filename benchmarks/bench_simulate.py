@@ -39,9 +39,9 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import tracksusp
-from tracksusp.characteristics import STOP_PROGRESSION, STOP_STIFFNESS
 from tracksusp.fileio import atomic_write_text
 from tracksusp.road import Iso8608Road, TwoTrackRoad
+from tracksusp.sim.characteristics import STOP_PROGRESSION, STOP_STIFFNESS
 from tracksusp.vehicle import GRAVITY
 
 SPEED = 15.0

@@ -64,7 +64,7 @@ def test_lqg_beats_passive_on_the_linear_plant(vehicle):
     """On a class D road (linear plant, rigid wheels) the LQG, from noisy sensors, gives less
     pitch acceleration than the passive M113."""
     from tracksusp.road import Iso8608Road
-    from tracksusp.simulate import simulate
+    from tracksusp.sim import simulate
 
     road = Iso8608Road("D", 200.0, seed=3)
     kw = {"dt": 2e-3, "wheels": "rigid"}

@@ -225,7 +225,7 @@ def test_closed_loop_respects_the_force_limit(vehicle):
     exceed the bound. (The plans are checked, not ``u_cmd``: MPC.force and simulate both clip,
     so the delivered command is within the limit whatever the QP returns.)"""
     from tracksusp.road import HalfRound
-    from tracksusp.simulate import simulate
+    from tracksusp.sim import simulate
 
     act = ActuatorSpec((1, 2, 3, 4, 5), 2.5e3, 10.0, replaces_damper=True)
     mpc = MPC(vehicle, act, preview=3.0, horizon=25)

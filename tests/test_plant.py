@@ -18,18 +18,18 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.interpolate import PchipInterpolator
 
-from tracksusp.active.base import ActuatorSpec
-from tracksusp.characteristics import (
+from tracksusp.controller import ActuatorSpec
+from tracksusp.design import load_design
+from tracksusp.errors import DesignError
+from tracksusp.lti import hull_matrices, hull_model
+from tracksusp.sim.characteristics import (
     STOP_PROGRESSION,
     STOP_STIFFNESS,
     MonotoneTable,
     monotone_table,
     stop_force,
 )
-from tracksusp.design import load_design
-from tracksusp.errors import DesignError
-from tracksusp.lti import hull_matrices, hull_model
-from tracksusp.plant import build_plant
+from tracksusp.sim.plant import build_plant
 from tracksusp.vehicle import GRAVITY, Damper, with_damper
 
 DOFS = [("bounce", "pitch"), ("bounce", "pitch", "roll")]

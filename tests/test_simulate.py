@@ -23,7 +23,7 @@ from conftest import symmetric_vehicle
 from scipy.interpolate import PchipInterpolator
 
 from tracksusp import analytic, simulate
-from tracksusp.active.base import ActuatorSpec, Controller, Passive
+from tracksusp.controller import ActuatorSpec, Controller, Passive
 from tracksusp.design import load_design
 from tracksusp.errors import DesignError, NumericalError
 from tracksusp.lti import hull_matrices, hull_model
@@ -129,7 +129,7 @@ def test_plants_of_equal_structure_share_code_and_others_do_not(vehicle, monkeyp
     depended on which test had built a plant first in the process -- the intermittent
     small-amplitude and big-bump failures. Whatever the build order, each run must be
     bit-identical to the same run from an empty cache."""
-    import tracksusp.rk4 as rk4
+    import tracksusp.sim.rk4 as rk4
 
     table = Damper(11.9e3, 19.8e3, (-1.0, -0.1, 0.0, 0.1, 1.0), (-8e3, -1.5e3, 0.0, 2.5e3, 12e3))
     variants = {
@@ -671,3 +671,187 @@ def test_cli_simulate_json_and_errors(capsys, tmp_path):
     assert "road shorter than the drive" in capsys.readouterr().err
     assert main(["simulate", "--road", "wobbly"]) == 2
     assert main(["simulate", "--speed-kmh", "0"]) == 2
+
+
+# ---------------------------------------------------------------------------------------------
+# the public API: a plain function, a one-step closed loop, one-way layering
+# ---------------------------------------------------------------------------------------------
+def test_simulate_is_a_plain_function_with_its_signature():
+    """``tracksusp.simulate`` is the function (no callable module): its signature names its
+    parameters and help() shows its docstring."""
+    import importlib.util
+    import inspect
+    import pydoc
+
+    import tracksusp
+    import tracksusp.sim
+
+    f = tracksusp.simulate
+    assert inspect.isfunction(f) and f is tracksusp.sim.simulate
+    params = inspect.signature(f).parameters
+    assert list(params)[:6] == ["vehicle", "road", "speed", "duration", "model", "controller"]
+    for name in ("dofs", "wheels", "dt", "step", "initial", "phi0", "start", "geometry", "block"):
+        assert params[name].kind is inspect.Parameter.KEYWORD_ONLY, name
+    assert params["model"].default == "linear" and params["dt"].default == 1e-3
+    assert inspect.getdoc(f).startswith("Drive ``vehicle`` over ``road`` at constant ``speed``")
+    text = pydoc.render_doc(f, renderer=pydoc.plaintext)
+    assert text.startswith("Python Library Documentation: function simulate")
+    assert "Drive ``vehicle`` over ``road``" in text and "Returns" in text
+    assert importlib.util.find_spec("tracksusp.simulate") is None  # no module to shadow it
+
+
+class StepOnly(Controller):
+    """A controller written against the one-step API only (``step``, no ``force``)."""
+
+    name = "step-only"
+
+    def __init__(self, mu=15.85e3):
+        self.mu, self.dt = mu, 0.005
+        self.actuator = ActuatorSpec((1, 2, 5), 2e4, 20.0, replaces_damper=True)
+        self.steps = 0
+
+    def reset(self):
+        self.steps = 0
+
+    def step(self, m):
+        self.steps += 1
+        return -self.mu * m.defl_dot[[0, 1, 4]]
+
+
+@pytest.mark.parametrize("model", ["linear", "nonlinear"])
+def test_closed_loop_make_step_is_the_simulate_loop(vehicle, model):
+    """Driving the ClosedLoop from a user's own loop (do-mpc's make_step manner) gives the
+    very trajectory simulate(controller=...) gives; step() and force() are one interface."""
+    from tracksusp.sim import ClosedLoop, closed_loop
+
+    road = Iso8608Road("C", 150, seed=4)
+    c = StepOnly()
+    ref = simulate(vehicle, road, 12.0, 2.0, model, c)
+    assert ref.meta["controller_calls"] == 400 and c.steps == 400
+    loop = closed_loop(vehicle, road, 12.0, 2.0, model, controller=c)
+    assert isinstance(loop, ClosedLoop) and loop.t == 0.0 and not loop.done
+    y = loop.measurement
+    n = 0
+    while not loop.done:
+        y = loop.make_step(c.step(y))
+        n += 1
+        assert loop.t == pytest.approx(n * c.dt)
+    assert n == 400 and y.t == pytest.approx(2.0)
+    traj = loop.trajectory()
+    assert traj.signals == ref.signals
+    for name in ("phi", "z_acc", "u[1]", "u_cmd[5]", "force_total[2]"):
+        np.testing.assert_array_equal(traj[name], ref[name], err_msg=name)
+    assert traj.meta["controller_calls"] == 400
+    # force() of a step-only controller is its step()
+    np.testing.assert_array_equal(c.force(y), c.step(y))
+    with pytest.raises(DesignError):
+        loop.make_step(np.zeros(3))  # the run is over
+
+
+def test_closed_loop_checks_the_force_and_the_controller(vehicle):
+    from tracksusp.sim import closed_loop
+
+    loop = closed_loop(vehicle, SineRoad(0.05, 8.0), 10.0, 1.0, controller=StepOnly())
+    with pytest.raises(DesignError) as exc:
+        loop.make_step(np.zeros(2))
+    assert exc.value.field == "controller.force"
+    with pytest.raises(NumericalError):
+        loop.make_step([0.0, np.nan, 0.0])
+    partial = loop.make_step([1e5, 0.0, 0.0])  # above the limit: clipped, counted
+    assert partial.t == pytest.approx(0.005)
+    tr = loop.trajectory()
+    assert len(tr) == 6 and tr["u_cmd[1]"][0] == 2e4 and tr.meta["controller_saturated_calls"] == 1
+    with pytest.raises(DesignError) as exc:
+        closed_loop(vehicle, None, 10.0, 1.0, controller=Passive())
+    assert exc.value.field == "controller"
+    with pytest.raises(DesignError) as exc:
+        closed_loop(vehicle, None, 10.0, 1.0, controller=StepOnly(), dtt=1e-3)
+    assert exc.value.field == "dtt"
+
+
+def test_a_controller_with_neither_force_nor_step_says_so(vehicle):
+    class Empty(Controller):
+        actuator = ActuatorSpec((1,), 1e3)
+
+    with pytest.raises(NotImplementedError, match="neither force"):
+        simulate(vehicle, None, 1.0, 0.1, "linear", Empty())
+
+
+def _imports(path):
+    """(module, is_top_level) for every import statement of a source file."""
+    import ast
+
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    top = {id(node) for node in tree.body}
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out += [(a.name, id(node) in top) for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            out.append((node.module, id(node) in top))
+    return out
+
+
+def test_sim_layering():
+    """sim/ never imports tracksusp.active (the controller interface sits below both), the
+    interface depends on errors only, and no function-level import dodges a cycle (only the
+    lazy pandas/matplotlib imports of the trajectory's export and plot)."""
+    from pathlib import Path
+
+    import tracksusp
+
+    pkg = Path(tracksusp.__file__).parent
+    lazy = {"pandas", "tracksusp.plots.time"}
+    for path in sorted((pkg / "sim").glob("*.py")):
+        for module, top in _imports(path):
+            assert not module.startswith("tracksusp.active"), (path.name, module)
+            assert top or module in lazy, (path.name, module)
+    ours = {m for m, _ in _imports(pkg / "controller.py") if m.startswith("tracksusp")}
+    assert ours == {"tracksusp.errors"}
+    assert all(top for _, top in _imports(pkg / "controller.py"))
+
+
+def test_compiled_code_key_hashes_the_moved_sources():
+    """The compiled-library key covers the files that shape the generated C, at their new
+    places (a moved file would otherwise silently drop out of the key)."""
+    import hashlib
+    from pathlib import Path
+
+    import tracksusp
+    import tracksusp.geometry
+    import tracksusp.road.hermite
+    import tracksusp.sim.characteristics
+    import tracksusp.sim.jit
+    import tracksusp.sim.plant
+    import tracksusp.sim.rk4 as rk4
+
+    pkg = Path(tracksusp.__file__).resolve().parent
+    files = {(pkg / f).resolve() for f in rk4.SOURCES}
+    for mod in (
+        tracksusp.sim.plant,
+        tracksusp.sim.characteristics,
+        rk4,
+        tracksusp.sim.jit,
+        tracksusp.geometry,
+        tracksusp.road.hermite,
+    ):
+        assert Path(mod.__file__).resolve() in files, mod.__name__
+    h = hashlib.sha256()
+    for f in rk4.SOURCES:
+        h.update((pkg / f).read_bytes())
+    assert rk4._SOURCE_HASH == h.hexdigest()
+
+
+def test_linear_runner_uses_the_one_linear_model(vehicle):
+    """The linear run's static equilibrium (its absolute forces) is the LinearModel's, and the
+    plant's Newton solve starts from it (linear springs, small angles: no iteration needed)."""
+    from tracksusp.linear import linear_model
+    from tracksusp.sim import build_plant
+
+    st = linear_model(vehicle).static_equilibrium()
+    tr = simulate(vehicle, None, 1.0, 0.01, "linear")
+    np.testing.assert_array_equal(tr["force_total[3]"], np.full(len(tr), st.force[2]))
+    assert tr.meta["static"]["z0"] == st.q[0]
+    plant = build_plant(vehicle, geometry="linear")
+    assert plant.static.iterations <= 1
+    np.testing.assert_allclose(plant.static.q, st.q, rtol=1e-12)

@@ -169,7 +169,7 @@ def test_frequency_sweep_table(vehicle):
 def test_time_sweep_same_seeds_every_executor(vehicle):
     """A random-road time sweep gives identical rows serially and on 2 processes, the same
     road realisation for every design (seed_by='road'), and other seeds per class."""
-    pytest.importorskip("tracksusp.simulate")
+    pytest.importorskip("tracksusp.sim")
     kw = dict(
         speeds=[8.0],
         roads=["C", "D"],

@@ -44,7 +44,7 @@ from tracksusp import analytic
 from tracksusp.design import load_design, m113
 from tracksusp.errors import DesignError, check_positive
 from tracksusp.road import SineRoad
-from tracksusp.simulate import simulate
+from tracksusp.sim import simulate
 from tracksusp.vehicle import Damper, Vehicle
 
 __all__ = [

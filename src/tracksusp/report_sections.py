@@ -553,7 +553,7 @@ def ride_section(ctx: ReportContext) -> Section:
     """Section 4: ISO 2631-1 and absorbed power on the design's roads; ride-limited speed."""
     from tracksusp.plots.study import plot_ride_speed
     from tracksusp.ride import ride_metrics
-    from tracksusp.simulate import simulate
+    from tracksusp.sim import simulate
     from tracksusp.study.ride_speed import ride_speed_table
 
     v = ctx.vehicle
@@ -776,7 +776,8 @@ def assumptions_section(ctx: ReportContext) -> Section:
         )
     else:
         s.text("The design file declares no assumed values.")
-    from tracksusp import characteristics, simulate
+    from tracksusp.sim import characteristics
+    from tracksusp.sim import runners as simulate  # RIGID_STEP, UNSPRUNG_STEP
     from tracksusp.study.paper import PAPER_CASE
 
     model_rows = [

@@ -257,7 +257,7 @@ def run_comparison(
 ) -> list[ComparisonRun]:
     """Simulate every road × speed × controller (see :func:`compare`); returns the runs."""
     from tracksusp.ride import ride_metrics
-    from tracksusp.simulate import simulate
+    from tracksusp.sim import simulate
 
     vehicle = _vehicle(design_or_vehicle)
     wheels = wheels or default_wheels(vehicle)

@@ -162,7 +162,7 @@ def run(args) -> int:
     duration = check_positive("--duration", args.duration, "s")
     speed = None if args.speed_kmh is None else check_positive("--speed-kmh", args.speed_kmh) / 3.6
     road, speed, name = parse_road(args.road, vehicle, speed, duration)
-    from tracksusp.simulate import simulate
+    from tracksusp.sim import simulate
 
     dofs = ("bounce", "pitch", "roll") if args.roll else ("bounce", "pitch")
     traj = simulate(

@@ -153,7 +153,7 @@ def steady_amplitudes(t: np.ndarray, signals: dict, period: float, settle: float
 
 
 def _time(ctx: SweepContext, vehicle, road: SweepRoad, speed: float, seed: int, controller) -> dict:
-    from tracksusp.simulate import simulate  # the time-domain engine (issue 4)
+    from tracksusp.sim import simulate  # the time-domain engine (issue 4)
 
     x0, length = drive_length(vehicle, speed, ctx.duration)
     profile = build_profile(road, length=length, seed=seed)

@@ -169,7 +169,7 @@ def _case_args(vehicle: Vehicle, parameter: str, value: float, case: PaperCase):
 def _history(job) -> dict:
     """Time history of one parameter value (module level: runs on any executor)."""
     from tracksusp.road import SineRoad
-    from tracksusp.simulate import simulate
+    from tracksusp.sim import simulate
 
     vehicle, speed, height, case, model, dt = job
     traj = simulate(

@@ -190,7 +190,7 @@ class time_domain_evaluator:  # noqa: N801 - used like a function factory
 
     def __call__(self, vehicle, road, speed):
         from tracksusp.ride import ride_metrics
-        from tracksusp.simulate import simulate
+        from tracksusp.sim import simulate
         from tracksusp.study.cases import drive_length
         from tracksusp.study.roads import build_profile
 

@@ -2,13 +2,13 @@
 
 One RK4 step of length ``h`` takes the road height and velocity at both ends of the step,
 ``(w_a, ẇ_a, w_b, ẇ_b)``, and evaluates the midpoint stages on their cubic Hermite interpolant
-(``w_m = (w_a + w_b)/2 + h(ẇ_a − ẇ_b)/8``, ``ẇ_m = 3(w_b − w_a)/(2h) − (ẇ_a + ẇ_b)/4``), so the
-integrator sees exactly the C¹ piecewise-cubic road through the samples (the same road the
-linear model's exact discretisation sees, :mod:`tracksusp.simulate`).
+(:func:`tracksusp.road.hermite.hermite` at ``s = h/2``), so the integrator sees exactly the C¹
+piecewise-cubic road through the samples (the same road the linear model's exact
+discretisation sees, :mod:`tracksusp.sim.runners`).
 
 A *block* is ``Function.mapaccum`` of the step over ``n`` steps, with the road samples as an
 input matrix and the actuator input and parameters held: it runs ``n`` steps in one call of
-compiled code (:mod:`tracksusp.jit`). The output map evaluates the plant's named outputs at
+compiled code (:mod:`tracksusp.sim.jit`). The output map evaluates the plant's named outputs at
 many samples in one call. Both are cached per plant structure and block length.
 """
 
@@ -21,10 +21,11 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from tracksusp.jit import CompiledSet, compile_functions, jit_enabled
-from tracksusp.plant import NonlinearPlant
+from tracksusp.road.hermite import hermite
+from tracksusp.sim.jit import CompiledSet, compile_functions, jit_enabled
+from tracksusp.sim.plant import NonlinearPlant
 
-__all__ = ["BlockIntegrator", "block_integrator", "hermite", "DEFAULT_BLOCK"]
+__all__ = ["BlockIntegrator", "block_integrator", "DEFAULT_BLOCK"]
 
 #: Default number of RK4 steps per compiled block call.
 DEFAULT_BLOCK = 2000
@@ -33,47 +34,27 @@ _LOCK = threading.Lock()
 _CACHE: dict[tuple, CompiledSet] = {}
 
 
+#: The source files whose code shapes the generated C, relative to the ``tracksusp`` package.
+SOURCES = (
+    "sim/plant.py",
+    "sim/characteristics.py",
+    "sim/rk4.py",
+    "sim/jit.py",
+    "geometry.py",
+    "road/hermite.py",
+)
+
+
 def _sources_hash() -> str:
     """Hash of the modules whose code shapes the generated C (part of the cache key)."""
-    here = Path(__file__).parent
+    package = Path(__file__).resolve().parents[1]
     h = hashlib.sha256()
-    for f in ("plant.py", "characteristics.py", "rk4.py", "geometry.py", "jit.py"):
-        h.update((here / f).read_bytes())
+    for f in SOURCES:
+        h.update((package / f).read_bytes())
     return h.hexdigest()
 
 
 _SOURCE_HASH = _sources_hash()
-
-
-def hermite(w0, wd0, w1, wd1, h: float, theta):
-    """Cubic Hermite interpolation on a step of length ``h`` at fractions ``theta`` in [0, 1].
-
-    Parameters
-    ----------
-    w0, wd0, w1, wd1 : ndarray, shape (n, m)
-        Values and time derivatives at the start and end of each of ``n`` steps.
-    h : float
-        Step length (s).
-    theta : ndarray, shape (k,)
-        Fractions of the step.
-
-    Returns
-    -------
-    w, wd : ndarray, shape (n, k, m)
-    """
-    th = np.asarray(theta, dtype=float)[None, :, None]
-    h00 = 2 * th**3 - 3 * th**2 + 1
-    h10 = th**3 - 2 * th**2 + th
-    h01 = -2 * th**3 + 3 * th**2
-    h11 = th**3 - th**2
-    d00 = 6 * th**2 - 6 * th
-    d10 = 3 * th**2 - 4 * th + 1
-    d01 = -6 * th**2 + 6 * th
-    d11 = 3 * th**2 - 2 * th
-    a, b, c, d = (v[:, None, :] for v in (w0, wd0, w1, wd1))
-    w = h00 * a + h10 * h * b + h01 * c + h11 * h * d
-    wd = (d00 * a + d01 * c) / h + d10 * b + d11 * d
-    return w, wd
 
 
 def _step_function(plant: NonlinearPlant) -> ca.Function:
@@ -84,8 +65,7 @@ def _step_function(plant: NonlinearPlant) -> ca.Function:
     p = ca.SX.sym("p", plant.p.size)
     h = ca.SX.sym("h")
     wa, wda, wb, wdb = r[:nc], r[nc : 2 * nc], r[2 * nc : 3 * nc], r[3 * nc :]
-    wm = 0.5 * (wa + wb) + h * (wda - wdb) / 8
-    wdm = 1.5 * (wb - wa) / h - 0.25 * (wda + wdb)
+    wm, wdm = hermite(wa, wda, wb, wdb, h, 0.5 * h)  # the road at the step's midpoint
     f = plant.rhs
     k1 = f(x, wa, wda, u, p)
     k2 = f(x + 0.5 * h * k1, wm, wdm, u, p)

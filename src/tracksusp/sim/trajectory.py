@@ -2,9 +2,15 @@
 
 Signal names follow :mod:`tracksusp.lti` (``z``, ``phi``, ``psi``, ``z_dot``, ``z_acc``,
 ``defl[i]``, ``force[i]``, ``acc_driver``, ...; the roll model writes ``deflL[1]``/``deflR[1]``)
-with the aliases ``bounce`` → ``z``, ``pitch`` → ``phi``, ``roll`` → ``psi``. Hull coordinates,
-deflections and forces named like the LTI outputs are deviations from static equilibrium; the
-``*_total`` signals are absolute. See :func:`tracksusp.simulate.simulate` for the full list.
+and the one signal vocabulary of :mod:`tracksusp.signals`: its aliases (``bounce`` → ``z``,
+``pitch`` → ``phi``, ``pitch_rate`` → ``phi_dot``...) are accepted wherever a signal is named,
+and its units label :meth:`Trajectory.to_pandas`. Hull coordinates, deflections and forces
+named like the LTI outputs are deviations from static equilibrium; the ``*_total`` signals are
+absolute. See :func:`tracksusp.sim.simulate` for the full list.
+
+In python-control's manner (``TimeResponseData``) a trajectory is data with views:
+:meth:`Trajectory.to_pandas` (time index, units in ``attrs``) and :meth:`Trajectory.plot`
+(a :class:`matplotlib.figure.Figure` drawn by :func:`tracksusp.plots.time.plot_trajectory`).
 """
 
 from __future__ import annotations
@@ -16,21 +22,9 @@ import numpy as np
 
 from tracksusp.errors import DesignError
 from tracksusp.fileio import atomic_path
+from tracksusp.signals import canonical, unit
 
-__all__ = ["Trajectory", "ALIASES"]
-
-#: Alternative names accepted by :meth:`Trajectory.__getitem__`.
-ALIASES = {
-    "bounce": "z",
-    "pitch": "phi",
-    "roll": "psi",
-    "bounce_dot": "z_dot",
-    "pitch_dot": "phi_dot",
-    "roll_dot": "psi_dot",
-    "bounce_acc": "z_acc",
-    "pitch_acc": "phi_acc",
-    "roll_acc": "psi_acc",
-}
+__all__ = ["Trajectory"]
 
 
 class Trajectory:
@@ -51,6 +45,8 @@ class Trajectory:
     --------
     >>> traj["pitch"]            # doctest: +SKIP
     >>> traj.stack("defl")       # (n_t, n_corners) deflections, doctest: +SKIP
+    >>> traj.to_pandas().attrs["units"]["phi"]   # 'rad', doctest: +SKIP
+    >>> fig = traj.plot(signals=("pitch", "defl"))  # doctest: +SKIP
     """
 
     def __init__(self, t, names: Iterable[str], data, meta: Mapping[str, Any] | None = None):
@@ -73,8 +69,8 @@ class Trajectory:
     def _resolve(self, name: str) -> str:
         if name in self._index:
             return name
-        alias = ALIASES.get(name)
-        if alias is not None and alias in self._index:
+        alias = canonical(name)
+        if alias in self._index:
             return alias
         raise KeyError(
             f"no signal {name!r}; available: {', '.join(self._names[:12])}"
@@ -128,16 +124,68 @@ class Trajectory:
         """Output step (s)."""
         return float(self.t[1] - self.t[0]) if self.t.size > 1 else 0.0
 
+    def units(self, signals: Iterable[str] | None = None) -> dict[str, str | None]:
+        """SI unit of each signal (:func:`tracksusp.signals.unit`; ``None`` for a signal the
+        vocabulary does not know), keyed by canonical name."""
+        names = self._names if signals is None else tuple(self._resolve(s) for s in signals)
+        return {n: _unit_or_none(n) for n in names}
+
     # -- export -----------------------------------------------------------------------------
-    def to_frame(self, signals: Iterable[str] | None = None):
-        """A :class:`pandas.DataFrame` with a ``t`` column and one column per signal."""
-        import pandas as pd
+    def to_pandas(self, signals: Iterable[str] | None = None):
+        """The signals as a :class:`pandas.DataFrame` indexed by time.
+
+        Parameters
+        ----------
+        signals : iterable of str, optional
+            Signal names or aliases (default: every signal, in storage order).
+
+        Returns
+        -------
+        pandas.DataFrame, shape (n_t, n_signals)
+            Index ``t`` (s); one column per signal, named canonically (SI). ``attrs["units"]``
+            maps each column (and ``"t"``) to its unit (:func:`tracksusp.signals.unit`, e.g.
+            ``"rad"`` for ``phi``, ``"m/s²"`` for ``z_acc``, ``"N"`` for ``u[2]``);
+            ``attrs["meta"]`` is a copy of :attr:`meta`.
+        """
+        import pandas as pd  # pandas is only needed for the export
 
         names = self._names if signals is None else tuple(self._resolve(s) for s in signals)
-        cols = {"t": self.t}
-        for n in names:
-            cols[n] = self._data[self._index[n]]
-        return pd.DataFrame(cols)
+        names = tuple(dict.fromkeys(names))  # an alias and its signal name one column
+        frame = pd.DataFrame(
+            {n: self._data[self._index[n]] for n in names},
+            index=pd.Index(self.t, name="t"),
+            columns=list(names),
+        )
+        frame.attrs["units"] = {"t": "s", **self.units(names)}
+        frame.attrs["meta"] = dict(self.meta)
+        return frame
+
+    def to_frame(self, signals: Iterable[str] | None = None):
+        """A :class:`pandas.DataFrame` with a ``t`` column and one column per signal (the
+        layout of :meth:`to_csv`; :meth:`to_pandas` indexes by time instead)."""
+        frame = self.to_pandas(signals).reset_index()
+        frame.attrs = {}
+        return frame
+
+    def plot(self, signals=("pitch", "bounce", "acc_driver"), title: str | None = None):
+        """Stacked time histories of ``signals`` (:func:`tracksusp.plots.time.plot_trajectory`).
+
+        Parameters
+        ----------
+        signals : sequence of str
+            Signal names or aliases; a base name such as ``"defl"`` draws every corner's signal
+            on one axis.
+        title : str, optional
+            Figure title (default: model, speed and road from :attr:`meta`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        # matplotlib is heavy and optional: imported only when a figure is asked for
+        from tracksusp.plots.time import plot_trajectory
+
+        return plot_trajectory(self, signals, title=title)
 
     def to_csv(self, path, signals: Iterable[str] | None = None) -> None:
         """Write ``t`` and the signals (all by default) as CSV, atomically.
@@ -167,3 +215,10 @@ class Trajectory:
                 "max": float(np.max(v)),
             }
         return out
+
+
+def _unit_or_none(name: str) -> str | None:
+    try:
+        return unit(name)
+    except DesignError:
+        return None

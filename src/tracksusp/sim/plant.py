@@ -4,7 +4,7 @@ Built from the SAME station geometry as the LTI models (:func:`tracksusp.geometr
 corners, multiplicities, signal suffixes), with what the paper's analytic model leaves out:
 
 - spring force from the station's characteristic table (compression from the unloaded
-  position → force; PCHIP, :mod:`tracksusp.characteristics`), default linear ``C_i·s``; the
+  position → force; PCHIP, :mod:`tracksusp.sim.characteristics`), default linear ``C_i·s``; the
   static preload and the static equilibrium (z0, φ0[, ψ0][, wheel positions]) are **computed**
   by a Newton solve of the force and moment balance under gravity, not assumed;
 - dampers with different compression (μ1) and rebound (μ2) coefficients, or a force–velocity
@@ -36,7 +36,7 @@ and the actuator input ``u`` per actuated corner (N per side; the lag's command,
 itself for an ideal actuator).
 
 Every number of the vehicle enters the CasADi functions as a **parameter vector**, so the
-compiled simulation code depends only on the model's structure (see :mod:`tracksusp.jit`).
+compiled simulation code depends only on the model's structure (see :mod:`tracksusp.sim.jit`).
 """
 
 from __future__ import annotations
@@ -48,8 +48,12 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from tracksusp.active.base import ActuatorSpec
-from tracksusp.characteristics import (
+from tracksusp.controller import ActuatorSpec
+from tracksusp.errors import DesignError, NumericalError, check_choice, check_positive
+from tracksusp.geometry import HullGeometry, hull_geometry
+from tracksusp.linear.model import linear_model
+from tracksusp.lti import dot_name, hull_matrices
+from tracksusp.sim.characteristics import (
     STOP_PROGRESSION,
     STOP_STIFFNESS,
     MonotoneTable,
@@ -57,9 +61,6 @@ from tracksusp.characteristics import (
     spring_table,
     stop_tangent_stiffness,
 )
-from tracksusp.errors import DesignError, NumericalError, check_choice, check_positive
-from tracksusp.geometry import HullGeometry, hull_geometry
-from tracksusp.lti import dot_name, hull_matrices
 from tracksusp.vehicle import GRAVITY, Vehicle
 
 __all__ = [
@@ -180,7 +181,7 @@ class NonlinearPlant:
     structure : tuple
         Hashable description of everything that shapes the CasADi expressions (not the
         numbers): equal structures share compiled code. Every branch of the expression
-        builder must depend only on what is listed here (:mod:`tracksusp.rk4` keys the
+        builder must depend only on what is listed here (:mod:`tracksusp.sim.rk4` keys the
         compiled-library cache on it and on the source files).
     """
 
@@ -439,13 +440,8 @@ class NonlinearPlant:
         Mdiag = self._mass_diag()
         res = acc * Mdiag  # generalised force imbalance (N, N·m)
         fres = ca.Function("res", [qs], [res, ca.jacobian(res, qs)])
-        # linear first guess: K q = gravity forces
-        hm = hull_matrices(self.vehicle, self.dofs, self.wheels)
-        grav = np.zeros(n_p)
-        grav[0] = -Mdiag[0] * GRAVITY
-        if self.wheels == "unsprung":
-            grav[self.n_dofs :] = -Mdiag[self.n_dofs :] * GRAVITY
-        q = np.linalg.solve(hm.K, grav)
+        # first guess: the linear model's static equilibrium (K q = gravity forces)
+        q = linear_model(self.vehicle, self.dofs, self.wheels).static_equilibrium().q.copy()
         scale = Mdiag[0] * GRAVITY
         r = np.asarray(fres(q)[0]).ravel()
         it = 0
@@ -547,7 +543,7 @@ class NonlinearPlant:
         """Estimate of the largest eigenvalue magnitude of the model (1/s).
 
         From the linearisation at static equilibrium, with every corner's jounce stop
-        engaged at :data:`~tracksusp.characteristics.STOP_REFERENCE_PENETRATION` when
+        engaged at :data:`~tracksusp.sim.characteristics.STOP_REFERENCE_PENETRATION` when
         ``with_stops`` (the stiffest state a run is expected to visit), and the larger damper
         coefficient of each damper.
         """
@@ -615,10 +611,10 @@ def build_plant(
     lift_off : bool
         One-sided wheel–ground contact (rigid: station force ≥ 0).
     stop_stiffness : float
-        Initial stop rate per side (N/m), default :data:`~tracksusp.characteristics.STOP_STIFFNESS`.
+        Initial stop rate per side (N/m), default :data:`~tracksusp.sim.characteristics.STOP_STIFFNESS`.
     stop_progression : float
         Stop progression length (m), default
-        :data:`~tracksusp.characteristics.STOP_PROGRESSION`.
+        :data:`~tracksusp.sim.characteristics.STOP_PROGRESSION`.
 
     Returns
     -------
@@ -641,7 +637,7 @@ def build_plant(
     check_positive("stop_progression", stop_progression, "m")
     veh = effective_vehicle(vehicle, actuator)
     if wheels == "unsprung":
-        hull_matrices(veh, dofs, wheels)  # validates masses and contact stiffnesses
+        _ = linear_model(veh, dofs, wheels).matrices  # validates masses and contact stiffnesses
     if not math.isfinite(stop_stiffness):
         raise DesignError("stop_stiffness", stop_stiffness, "a finite rate (N/m)")
     return NonlinearPlant(
