@@ -11,9 +11,15 @@ measurements, a controller that emulates the passive damper).
 
 from __future__ import annotations
 
+import ast
 import dataclasses
+import hashlib
+import importlib.util
+import inspect
 import math
 import os
+import pydoc
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -22,10 +28,19 @@ import scipy.linalg
 from conftest import symmetric_vehicle
 from scipy.interpolate import PchipInterpolator
 
+import tracksusp
+import tracksusp.geometry
+import tracksusp.road.hermite
+import tracksusp.sim
+import tracksusp.sim.characteristics
+import tracksusp.sim.jit
+import tracksusp.sim.plant
+import tracksusp.sim.rk4 as sim_rk4
 from tracksusp import analytic, simulate
 from tracksusp.controller import ActuatorSpec, Controller, Passive
 from tracksusp.design import load_design
 from tracksusp.errors import DesignError, NumericalError
+from tracksusp.linear import linear_model
 from tracksusp.lti import hull_matrices, hull_model
 from tracksusp.paper_figures import (
     free_decay_data,
@@ -35,6 +50,7 @@ from tracksusp.paper_figures import (
     symmetric_dampers,
 )
 from tracksusp.road import HalfRound, Iso8608Road, Profile, SineRoad, TwoTrackRoad
+from tracksusp.sim import ClosedLoop, build_plant, closed_loop
 from tracksusp.vehicle import GRAVITY, Damper, with_damper, with_dampers_on
 
 DEG = math.pi / 180
@@ -129,8 +145,6 @@ def test_plants_of_equal_structure_share_code_and_others_do_not(vehicle, monkeyp
     depended on which test had built a plant first in the process -- the intermittent
     small-amplitude and big-bump failures. Whatever the build order, each run must be
     bit-identical to the same run from an empty cache."""
-    import tracksusp.sim.rk4 as rk4
-
     table = Damper(11.9e3, 19.8e3, (-1.0, -0.1, 0.0, 0.1, 1.0), (-8e3, -1.5e3, 0.0, 2.5e3, 12e3))
     variants = {
         "dampers 1, 2, 5": vehicle,
@@ -149,9 +163,9 @@ def test_plants_of_equal_structure_share_code_and_others_do_not(vehicle, monkeyp
 
     fresh = {}
     for name, v in variants.items():
-        monkeypatch.setattr(rk4, "_CACHE", {})
+        monkeypatch.setattr(sim_rk4, "_CACHE", {})
         fresh[name] = run(v)
-    monkeypatch.setattr(rk4, "_CACHE", {})
+    monkeypatch.setattr(sim_rk4, "_CACHE", {})
     for name in [*variants, *reversed(variants)]:
         np.testing.assert_array_equal(run(variants[name]), fresh[name], err_msg=name)
     # ... and the layouts really differ (the check above is not comparing equal runs)
@@ -679,12 +693,6 @@ def test_cli_simulate_json_and_errors(capsys, tmp_path):
 def test_simulate_is_a_plain_function_with_its_signature():
     """``tracksusp.simulate`` is the function (no callable module): its signature names its
     parameters and help() shows its docstring."""
-    import importlib.util
-    import inspect
-    import pydoc
-
-    import tracksusp
-    import tracksusp.sim
 
     f = tracksusp.simulate
     assert inspect.isfunction(f) and f is tracksusp.sim.simulate
@@ -722,8 +730,6 @@ class StepOnly(Controller):
 def test_closed_loop_make_step_is_the_simulate_loop(vehicle, model):
     """Driving the ClosedLoop from a user's own loop (do-mpc's make_step manner) gives the
     very trajectory simulate(controller=...) gives; step() and force() are one interface."""
-    from tracksusp.sim import ClosedLoop, closed_loop
-
     road = Iso8608Road("C", 150, seed=4)
     c = StepOnly()
     ref = simulate(vehicle, road, 12.0, 2.0, model, c)
@@ -749,8 +755,6 @@ def test_closed_loop_make_step_is_the_simulate_loop(vehicle, model):
 
 
 def test_closed_loop_checks_the_force_and_the_controller(vehicle):
-    from tracksusp.sim import closed_loop
-
     loop = closed_loop(vehicle, SineRoad(0.05, 8.0), 10.0, 1.0, controller=StepOnly())
     with pytest.raises(DesignError) as exc:
         loop.make_step(np.zeros(2))
@@ -779,8 +783,6 @@ def test_a_controller_with_neither_force_nor_step_says_so(vehicle):
 
 def _imports(path):
     """(module, is_top_level) for every import statement of a source file."""
-    import ast
-
     tree = ast.parse(path.read_text(encoding="utf-8"))
     top = {id(node) for node in tree.body}
     out = []
@@ -796,10 +798,6 @@ def test_sim_layering():
     """sim/ never imports tracksusp.active (the controller interface sits below both), the
     interface depends on errors only, and no function-level import dodges a cycle (only the
     lazy pandas/matplotlib imports of the trajectory's export and plot)."""
-    from pathlib import Path
-
-    import tracksusp
-
     pkg = Path(tracksusp.__file__).parent
     lazy = {"pandas", "tracksusp.plots.time"}
     for path in sorted((pkg / "sim").glob("*.py")):
@@ -814,40 +812,26 @@ def test_sim_layering():
 def test_compiled_code_key_hashes_the_moved_sources():
     """The compiled-library key covers the files that shape the generated C, at their new
     places (a moved file would otherwise silently drop out of the key)."""
-    import hashlib
-    from pathlib import Path
-
-    import tracksusp
-    import tracksusp.geometry
-    import tracksusp.road.hermite
-    import tracksusp.sim.characteristics
-    import tracksusp.sim.jit
-    import tracksusp.sim.plant
-    import tracksusp.sim.rk4 as rk4
-
     pkg = Path(tracksusp.__file__).resolve().parent
-    files = {(pkg / f).resolve() for f in rk4.SOURCES}
+    files = {(pkg / f).resolve() for f in sim_rk4.SOURCES}
     for mod in (
         tracksusp.sim.plant,
         tracksusp.sim.characteristics,
-        rk4,
+        sim_rk4,
         tracksusp.sim.jit,
         tracksusp.geometry,
         tracksusp.road.hermite,
     ):
         assert Path(mod.__file__).resolve() in files, mod.__name__
     h = hashlib.sha256()
-    for f in rk4.SOURCES:
+    for f in sim_rk4.SOURCES:
         h.update((pkg / f).read_bytes())
-    assert rk4._SOURCE_HASH == h.hexdigest()
+    assert sim_rk4._SOURCE_HASH == h.hexdigest()
 
 
 def test_linear_runner_uses_the_one_linear_model(vehicle):
     """The linear run's static equilibrium (its absolute forces) is the LinearModel's, and the
     plant's Newton solve starts from it (linear springs, small angles: no iteration needed)."""
-    from tracksusp.linear import linear_model
-    from tracksusp.sim import build_plant
-
     st = linear_model(vehicle).static_equilibrium()
     tr = simulate(vehicle, None, 1.0, 0.01, "linear")
     np.testing.assert_array_equal(tr["force_total[3]"], np.full(len(tr), st.force[2]))

@@ -1,18 +1,18 @@
 """Time simulation: plant, runners, the closed loop and the trajectory they produce.
 
-=================================  ==========================================================
-module                             idea
-=================================  ==========================================================
-:mod:`~tracksusp.sim.simulate`     :func:`simulate` (one run), :func:`closed_loop` (your loop)
-:mod:`~tracksusp.sim.runners`      exact linear recursion, compiled nonlinear RK4, step rules
-:mod:`~tracksusp.sim.loop`         :class:`ClosedLoop` (``make_step``), the controller's view
-:mod:`~tracksusp.sim.excitation`   road height and velocity under every corner
-:mod:`~tracksusp.sim.plant`        the nonlinear hull model in CasADi, static equilibrium
+=====================================  ===========================================================
+module                                 idea
+=====================================  ===========================================================
+:mod:`~tracksusp.sim.simulate`         :func:`simulate` (one run), :func:`closed_loop` (your loop)
+:mod:`~tracksusp.sim.runners`          exact linear recursion, compiled nonlinear RK4, step rules
+:mod:`~tracksusp.sim.loop`             :class:`ClosedLoop` (``make_step``), the controller's view
+:mod:`~tracksusp.sim.excitation`       road height and velocity under every corner
+:mod:`~tracksusp.sim.plant`            the nonlinear hull model in CasADi, static equilibrium
 :mod:`~tracksusp.sim.characteristics`  spring, damper and stop laws (numpy and CasADi)
-:mod:`~tracksusp.sim.rk4`          fixed-step RK4 blocks over sampled road input
-:mod:`~tracksusp.sim.jit`          compile CasADi functions to C once, cached on disk
-:mod:`~tracksusp.sim.trajectory`   :class:`Trajectory`: named signals, ``to_pandas``, ``plot``
-=================================  ==========================================================
+:mod:`~tracksusp.sim.rk4`              fixed-step RK4 blocks over sampled road input
+:mod:`~tracksusp.sim.jit`              compile CasADi functions to C once, cached on disk
+:mod:`~tracksusp.sim.trajectory`       :class:`Trajectory`: named signals, ``to_pandas``, ``plot``
+=====================================  ===========================================================
 
 The controller interface (:class:`~tracksusp.controller.Controller`,
 :class:`~tracksusp.controller.Measurement`, :class:`~tracksusp.controller.ActuatorSpec`) lives
