@@ -440,7 +440,8 @@ class NonlinearPlant:
         Mdiag = self._mass_diag()
         res = acc * Mdiag  # generalised force imbalance (N, N·m)
         fres = ca.Function("res", [qs], [res, ca.jacobian(res, qs)])
-        # first guess: the linear model's static equilibrium (K q = gravity forces)
+        # first guess: the linear model's static equilibrium (K q = gravity forces, the one
+        # linear static solve; exact for linear springs and small angles)
         q = linear_model(self.vehicle, self.dofs, self.wheels).static_equilibrium().q.copy()
         scale = Mdiag[0] * GRAVITY
         r = np.asarray(fres(q)[0]).ravel()
