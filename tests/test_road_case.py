@@ -455,23 +455,6 @@ def _roads_for_corners():
     ]
 
 
-@pytest.mark.parametrize("dofs", [("bounce", "pitch"), ("bounce", "pitch", "roll")])
-def test_corner_excitation_equals_corner_road(vehicle, dofs):
-    sim = pytest.importorskip("tracksusp.simulate")
-    corner_road = getattr(sim, "corner_road", None)
-    if corner_road is None:
-        pytest.skip("simulate.corner_road has been replaced")
-    geo = hull_geometry(vehicle, dofs)
-    t = np.linspace(0.0, 5.0, 501)
-    for road in _roads_for_corners():
-        start = 3.0
-        w, wd = R.corner_excitation(road, geo, vehicle.x, 10.0, t, start)
-        w0, wd0 = corner_road(road, geo, vehicle.x, 10.0, t, start)
-        np.testing.assert_array_equal(w, w0)
-        np.testing.assert_array_equal(wd, wd0)
-        assert w.shape == (t.size, geo.n_corners)
-
-
 def test_corner_excitation_matches_station_excitation(vehicle):
     geo = hull_geometry(vehicle, ("bounce", "pitch", "roll"))
     iso, iso2 = R.Iso8608Road("C", 200.0, seed=1), R.Iso8608Road("C", 200.0, seed=2)

@@ -134,7 +134,7 @@ def run(args) -> int:
     speed = None if args.speed_kmh is None else check_positive("--speed-kmh", args.speed_kmh) / 3.6
     case = road_case(args.road, vehicle, speed, duration)
     road, speed, name = case.road, case.speeds[0], case.name
-    from tracksusp.simulate import simulate
+    from tracksusp.sim import simulate
 
     dofs = ("bounce", "pitch", "roll") if args.roll else ("bounce", "pitch")
     traj = simulate(

@@ -52,7 +52,7 @@ from tracksusp.frequency import road_response
 from tracksusp.lti import pitch_model
 from tracksusp.paper import analytic
 from tracksusp.road import SineRoad
-from tracksusp.simulate import simulate
+from tracksusp.sim import simulate
 from tracksusp.vehicle import Damper, Vehicle
 
 __all__ = [

@@ -39,7 +39,7 @@ from tracksusp.errors import DesignError, check_choice, check_positive
 from tracksusp.frequency import road_amplitude
 from tracksusp.ride import sine_steady_state
 from tracksusp.road import SineRoad
-from tracksusp.simulate import simulate
+from tracksusp.sim import simulate
 from tracksusp.study.cases import steady_amplitudes
 from tracksusp.study.executors import run_map
 from tracksusp.study.parameters import apply_design

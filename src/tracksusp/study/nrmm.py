@@ -39,14 +39,10 @@ from tracksusp.errors import DesignError, check_positive
 from tracksusp.metrics import absorbed_power
 from tracksusp.road.crg import CrgRoad
 from tracksusp.road.envelope import wheel_envelope
+from tracksusp.sim import simulate as _simulate
 from tracksusp.study.executors import run_map
 from tracksusp.study.limits import SpeedLimit, first_crossing
 from tracksusp.vehicle import GRAVITY, Vehicle
-
-try:  # the time-domain engine (kept importable while the simulation package moves)
-    from tracksusp.sim import simulate as _simulate
-except ImportError:  # pragma: no cover - before the sim/ package
-    from tracksusp.simulate import simulate as _simulate
 
 __all__ = [
     "RIDE_LIMIT_W",

@@ -191,7 +191,7 @@ class time_domain_evaluator:  # noqa: N801 - used like a function factory
 
     def __call__(self, vehicle, road, speed):
         from tracksusp.ride import ride_metrics
-        from tracksusp.simulate import simulate
+        from tracksusp.sim import simulate
 
         sr = as_sweep_road(road) if not isinstance(road, RoadCase) else road
         x0, length = drive_length(vehicle.x, max(speed, self.max_speed), self.duration)

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import pandas as pd
 
-from tracksusp import characteristics
+from tracksusp.sim import characteristics
 from tracksusp.paper.study import PAPER_CASE
 from tracksusp.report.blocks import ReportContext, Section
 from tracksusp.report.limits import DRIVER_ACC_LIMIT, PITCH_LIMIT_DEG
-from tracksusp.simulate import RIGID_STEP, UNSPRUNG_STEP
+from tracksusp.sim.runners import RIGID_STEP, UNSPRUNG_STEP
 
 __all__ = ["assumptions_section"]
 

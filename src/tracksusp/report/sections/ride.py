@@ -9,7 +9,7 @@ import pandas as pd
 from tracksusp.plots.study import plot_ride_speed
 from tracksusp.report.blocks import ReportContext, Section
 from tracksusp.ride import ride_metrics
-from tracksusp.simulate import simulate
+from tracksusp.sim import simulate
 from tracksusp.study.ride_speed import ride_speed_table
 
 __all__ = ["ride_section"]
