@@ -24,6 +24,7 @@ from typing import Any
 from tracksusp.errors import DesignError
 from tracksusp.running_gear import ArmMasses, arm_vehicle
 from tracksusp.torsion_arm import Shock, TorsionArm
+from tracksusp.track import Track, track_run
 from tracksusp.vehicle import CrewPoint, Damper, Station, Vehicle
 
 __all__ = ["load_design", "loads_design", "m113", "bundled_designs", "design_path"]
@@ -50,6 +51,7 @@ _VEHICLE_KEYS = {
     "crew",
     "wheel_radius",
     "arm",
+    "track",
 }
 _STATION_KEYS = {
     "x",
@@ -286,6 +288,10 @@ def _parse_vehicle(doc: dict, name: str) -> Vehicle:
     wheel_radius = _number(
         veh, "wheel_radius", "vehicle", minimum=0.0, strict=False, default=0.0, unit="m"
     )
+    track_table = _table(veh, "track", "vehicle", required=False)
+    track = (
+        None if track_table is None else _parse_track(track_table, "vehicle.track", wheel_radius)
+    )
 
     crew = []
     raw_crew = veh.get("crew", [])
@@ -318,12 +324,52 @@ def _parse_vehicle(doc: dict, name: str) -> Vehicle:
         stations=tuple(stations),
         crew=tuple(crew),
         wheel_radius=wheel_radius,
+        track=track,
     )
     if arm_table is not None:
         arm, shock_stations, masses = _parse_arm(arm_table, "vehicle.arm", len(stations))
         vehicle, derived = arm_vehicle(vehicle, arm, shock_stations, masses)
         vehicle = Vehicle(**{**vehicle.__dict__, "extras": {"running_gear": derived}})
     return vehicle
+
+
+_TRACK_KEYS = {
+    "tension",
+    "shoe_pitch",
+    "front_pulley",
+    "front_pulley_radius",
+    "rear_pulley",
+    "rear_pulley_radius",
+}
+
+
+def _parse_track(table: dict, path: str, wheel_radius: float) -> Track:
+    """``[vehicle.track]``: belt tension, shoe pitch and the pulleys the end runs go to.
+
+    ``front_pulley``/``rear_pulley`` are the centres (x, z) of the sprocket or idler relative
+    to the first/last road-wheel centre (m); the run angles and lengths follow from the
+    tangent to both circles (:func:`tracksusp.track.track_run`).
+    """
+    _no_unknown(table, _TRACK_KEYS, path)
+    if wheel_radius <= 0:
+        raise DesignError(
+            "vehicle.wheel_radius", wheel_radius, "a road-wheel radius > 0 (m) with a track"
+        )
+    tension = _number(table, "tension", path, minimum=0.0, strict=False, unit="N")
+    runs = []
+    for end in ("front", "rear"):
+        centre = _point(table, f"{end}_pulley", path)
+        radius = _number(table, f"{end}_pulley_radius", path, minimum=0.0, unit="m")
+        dx = abs(centre[0])
+        runs.append(track_run((0.0, 0.0), wheel_radius, (dx, centre[1]), radius))
+    return Track(
+        tension,
+        runs[0][0],
+        runs[1][0],
+        runs[0][1],
+        runs[1][1],
+        _number(table, "shoe_pitch", path, minimum=0.0, strict=False, default=0.0, unit="m"),
+    )
 
 
 _ARM_KEYS = {

@@ -160,6 +160,9 @@ class Vehicle:
     wheel_radius : float
         Road-wheel radius r (m); 0 for a point follower. The time route drives the wheels on
         the road's envelope for this radius (:mod:`tracksusp.road.envelope`).
+    track : tracksusp.track.Track or None
+        The track as it acts on the hull (static tension at the end stations, shoe bridging);
+        used by the models only when asked (``track=True``).
     extras : dict
         The design file's other sections, already validated by their owners
         (``roads``, ``active``, ``controllers``, ...), and ``assumptions`` / ``sources`` text.
@@ -173,6 +176,7 @@ class Vehicle:
     stations: tuple[Station, ...]
     crew: tuple[CrewPoint, ...] = ()
     wheel_radius: float = 0.0
+    track: Any = None
     extras: dict[str, Any] = field(default_factory=dict, compare=False, hash=False)
 
     def __post_init__(self):
