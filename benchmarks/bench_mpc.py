@@ -29,9 +29,9 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "src"))
 
-from tracksusp.active.base import ActuatorSpec  # noqa: E402
 from tracksusp.active.lqr import preview_gain  # noqa: E402
 from tracksusp.active.mpc import MPC  # noqa: E402
+from tracksusp.controller import ActuatorSpec  # noqa: E402
 from tracksusp.design import m113  # noqa: E402
 from tracksusp.road import Iso8608Road  # noqa: E402
 

@@ -9,9 +9,9 @@ import scipy.linalg
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tracksusp.active.base import ActuatorSpec
 from tracksusp.active.lqg import LQG, kalman_gains
 from tracksusp.active.skyhook import Skyhook, skyhook_force
+from tracksusp.controller import ActuatorSpec
 
 ACT = ActuatorSpec((1, 2, 3, 4, 5), 10e3, 10.0, replaces_damper=True)
 
@@ -82,8 +82,8 @@ def test_active_ride_speed_is_where_the_absorbed_power_crosses_6_w(vehicle):
     contact) the absorbed power of a short drive is not a smooth function of speed.
     """
     from tracksusp.active import LQR
-    from tracksusp.active.ride_speed import active_ride_speeds
     from tracksusp.active.spec import default_actuator
+    from tracksusp.study.active_speed import active_ride_speeds
     from tracksusp.study.ride_speed import time_domain_evaluator
 
     lqr = LQR(vehicle, default_actuator(vehicle), preview=3.0, wheels="rigid")

@@ -11,7 +11,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
-from tracksusp.active.base import ActuatorSpec, Measurement
 from tracksusp.active.cost import CostWeights, cost_matrices
 from tracksusp.active.lqr import (
     LQR,
@@ -23,6 +22,7 @@ from tracksusp.active.lqr import (
 )
 from tracksusp.active.model import design_model, foh_discretise
 from tracksusp.active.preview import road_preview
+from tracksusp.controller import ActuatorSpec, Measurement
 from tracksusp.lti import hull_model
 from tracksusp.road import SineRoad
 

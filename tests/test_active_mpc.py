@@ -9,11 +9,11 @@ import scipy.optimize
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tracksusp.active.base import ActuatorSpec, Measurement
 from tracksusp.active.lqr import LQR
 from tracksusp.active.mpc import MPC
 from tracksusp.active.mpc_qp import _defl_rows, _prediction
 from tracksusp.active.qp_solvers import QPResult
+from tracksusp.controller import ActuatorSpec, Measurement
 
 ACT = ActuatorSpec((1, 2, 3, 4, 5), 10e3, 10.0, replaces_damper=True)
 V = 8.0

@@ -9,10 +9,10 @@ import math
 import numpy as np
 import pytest
 
-from tracksusp.active.base import ActuatorSpec
 from tracksusp.active.cost import CostWeights, cost_matrices, default_allowed
 from tracksusp.active.model import design_model
 from tracksusp.active.spec import controllers_for, default_actuator
+from tracksusp.controller import ActuatorSpec
 from tracksusp.design import design_path, load_design, loads_design
 from tracksusp.errors import DesignError
 
@@ -29,9 +29,9 @@ def _with(base_text, extra):
 
 def test_bundled_active_design_parses():
     v = load_design("m113_active")
-    act = v.extras["active"]
+    act = v.actuators
     assert act == ActuatorSpec((1, 2, 3, 4, 5), 10e3, 10.0, True)
-    specs = v.extras["controllers"]
+    specs = v.controllers
     assert {"skyhook", "lqr", "lqg", "mpc"} <= set(specs)
     assert specs["lqr"].options["preview"] == 3.0
     assert specs["lqr"].options["weights"].allowed["stroke"] == 0.10
@@ -83,8 +83,8 @@ def test_bryson_defaults_follow_the_vehicle(vehicle):
 
 @pytest.fixture(scope="module")
 def short_table(vehicle):
-    from tracksusp.active.compare import compare
     from tracksusp.road import SineRoad
+    from tracksusp.study.compare import compare
 
     v = load_design("m113_active")
     return compare(

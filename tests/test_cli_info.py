@@ -11,7 +11,7 @@ import pytest
 
 from tracksusp import analytic
 from tracksusp.cli import main
-from tracksusp.modal import modes
+from tracksusp.linear.modes import modes
 
 
 def test_info_json_matches_the_api(capsys, vehicle):

@@ -3,16 +3,28 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 import shutil
 import subprocess
 import sys
+import tomllib
 import zipfile
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import tracksusp
-from tracksusp.design import bundled_designs, design_path, load_design, loads_design
+from tracksusp.design import (
+    Design,
+    bundled_designs,
+    design_path,
+    dumps_toml,
+    load_design,
+    loads_design,
+    m113_design,
+    save_design,
+)
 from tracksusp.vehicle import scale_stiffness, with_damper, with_dampers_on
 
 M113_TEXT = design_path("m113").read_text()
@@ -29,7 +41,7 @@ def test_bundled_m113_carries_the_sourced_numbers(vehicle):
     assert d.average == pytest.approx(15.85e3)  # the paper's Table 1 rounds it to 15.9
     assert vehicle.driver.x == 2.006
     # every assumed value is declared as such
-    assumed = vehicle.extras["assumptions"]
+    assumed = m113_design().assumptions
     for key in ("unsprung_mass", "contact_stiffness", "jounce_travel", "rebound_travel"):
         assert f"vehicle.station_defaults.{key}" in assumed
     for line in M113_TEXT.splitlines():
@@ -44,13 +56,13 @@ def test_public_names():
     v = tracksusp.m113()
     assert isinstance(v, tracksusp.Vehicle)
     assert issubclass(tracksusp.DesignError, ValueError)
-    assert tracksusp.load_design(design_path("m113")) == v
+    assert tracksusp.load_design(design_path("m113")).vehicle == v
     assert "m113" in bundled_designs()
 
 
 def test_every_bundled_design_loads():
     for name in bundled_designs():
-        v = load_design(name)
+        v = load_design(name).vehicle
         assert v.n_stations >= 2
 
 
@@ -173,7 +185,7 @@ def test_spring_and_damper_tables_are_validated():
         "[vehicle.spring]\ndeflection = [0.0, 0.05, 0.1]\nforce = [0.0, 6e3, 13e3]\n\n"
         "[vehicle.dampers]",
     )
-    v = loads_design(good)
+    v = loads_design(good).vehicle
     assert v.stations[2].spring_force == (0.0, 6e3, 13e3)
     bad = good.replace("force = [0.0, 6e3, 13e3]", "force = [0.0, 13e3, 6e3]")
     with pytest.raises(tracksusp.DesignError, match=r"vehicle.spring.force\[3\]"):
@@ -205,3 +217,61 @@ def test_m113_ships_in_the_wheel(tmp_path):
         names = zf.namelist()
         assert "tracksusp/designs/m113.toml" in names
         assert zf.read("tracksusp/designs/m113.toml").decode() == M113_TEXT
+
+
+# ---------------------------------------------------------------------------------------------
+# the Design: what a design file holds besides the vehicle, and its way back to TOML
+# ---------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("name", bundled_designs())
+def test_every_bundled_design_round_trips_through_toml(name, tmp_path):
+    """load -> write -> load gives an equal Design (vehicle, roads with their random-road
+    realisations, actuators, controllers, study, sources, assumptions, derived running gear)."""
+    design = load_design(name)
+    path = save_design(design, tmp_path / f"{name}.toml")
+    # relative measured-road paths resolve against the original folder
+    again = loads_design(path.read_text(encoding="utf-8"), base_dir=design_path(name).parent)
+    assert again == design
+    assert again.document == design.document
+    for key, case in design.roads.items():
+        x = np.linspace(0.0, 50.0, 101)
+        road = case.road
+        if hasattr(road, "height") and getattr(road, "extent", None) is None:
+            np.testing.assert_array_equal(again.roads[key].road.height(x), road.height(x))
+
+
+def test_design_sections_are_typed_fields():
+    d = load_design("m113_active")
+    assert isinstance(d, Design) and d.name == "m113_active" == d.vehicle.name
+    assert d.actuators is not None and d.actuators.force_limit > 0
+    assert set(d.controllers) >= {"lqr", "mpc"}
+    assert d.description and d.sources and d.assumptions
+    plain = m113_design()
+    assert plain.actuators is None and plain.controllers == {} and plain.running_gear is None
+    assert set(plain.roads) == {"sine_8m", "class_c", "class_d", "bump"}
+    assert load_design("m113_chrono").running_gear is not None
+    assert not hasattr(plain.vehicle, "extras")
+    # a Design made in code has nothing to write
+    with pytest.raises(tracksusp.DesignError, match="design.document"):
+        Design(plain.vehicle).to_toml()
+
+
+def test_toml_writer_round_trips_awkward_values():
+    doc = {
+        "a": 1,
+        "b": -0.1,
+        "c": 1e-300,
+        "d": math.inf,
+        "e": -math.inf,
+        "s": 'quote " backslash \\ newline \n tab \t bell \x07 é',
+        "flag": False,
+        "list": [1.5, 2, "x", [1, 2]],
+        "inline": [{"k": 1}, 2],
+        "key with space": "v",
+        "t": {"x": 1, "u": {"deep": [0.1, 0.2]}, "rows": [{"i": 1}, {"i": 2, "sub": {"z": 3}}]},
+    }
+    back = tomllib.loads(dumps_toml(doc))
+    assert back == doc
+    nan_back = tomllib.loads(dumps_toml({"n": math.nan}))
+    assert math.isnan(nan_back["n"])
+    with pytest.raises(tracksusp.DesignError, match="x.y"):
+        dumps_toml({"x": {"y": object()}})

@@ -21,13 +21,10 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "tracksusp"
 def test_public_spellings_are_the_paper_modules():
     for name in tracksusp.analytic.__all__:
         assert getattr(tracksusp.analytic, name) is getattr(analytic, name)
+    # the paper's study lives in tracksusp.paper.study only: the study machinery is below it
     for name in ("paper_figure", "paper_study", "PaperCase", "PAPER_CASE", "FigureData", "FIGURES"):
-        assert getattr(tracksusp.study, name) is getattr(study, name)
-    from tracksusp.study import paper_figure
-
-    assert paper_figure is study.paper_figure
-    with pytest.raises(AttributeError):
-        tracksusp.study.no_such_name  # noqa: B018
+        assert not hasattr(tracksusp.study, name)
+        assert name in study.__all__
 
 
 def _imports(path: Path) -> set[str]:

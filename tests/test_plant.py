@@ -135,7 +135,7 @@ def test_static_equilibrium_closed_form_for_linear_springs(vehicle):
 def test_static_equilibrium_with_spring_table():
     """m113_real: each station's preload equals its own spring table at its compression, and the
     equilibrium balances gravity (computed, not assumed: it differs from the linear one)."""
-    v = load_design("m113_real")
+    v = load_design("m113_real").vehicle
     plant = build_plant(v)
     s = plant.static.compression
     table = PchipInterpolator(v.stations[0].spring_deflection, v.stations[0].spring_force)

@@ -11,7 +11,7 @@ import pytest
 from tracksusp import analytic
 from tracksusp.cli import main
 from tracksusp.frequency import critical_speed_bands, resonance_speeds
-from tracksusp.modal import modes
+from tracksusp.linear.modes import modes
 from tracksusp.report import build_report
 from tracksusp.report.limits import PITCH_LIMIT_DEG
 from tracksusp.report.sections import SECTIONS

@@ -7,7 +7,6 @@ drive-duration rule is :meth:`RoadCase.duration` with a :class:`DriveRule`.
 
 from __future__ import annotations
 
-import importlib
 import inspect
 import math
 import pathlib
@@ -20,7 +19,7 @@ import pytest
 
 import tracksusp.road as R
 from tracksusp.cli import main
-from tracksusp.design import m113
+from tracksusp.design import m113, m113_design
 from tracksusp.errors import DesignError
 from tracksusp.geometry import hull_geometry
 from tracksusp.road import RoadCase, parse_road
@@ -139,7 +138,7 @@ def test_road_case_fields_and_validation():
 
 
 def test_design_tables_build_road_cases(vehicle):
-    roads = vehicle.extras["roads"]
+    roads = m113_design().roads
     assert {n: c.kind for n, c in roads.items()} == {
         "sine_8m": "sine",
         "class_c": "random",
@@ -238,31 +237,6 @@ def test_duration_rule_equals_the_old_callers(vehicle, road, quick):
             assert case.drive_length(vehicle.x, v, dur) == _old_drive_length(vehicle, v, dur)
 
 
-def test_road_cases_reproduce_the_comparison_and_report_rules(vehicle):
-    """While active/compare.py and report_sections.py keep their own rules, RoadCase gives the
-    same kinds, ends, durations and settling times on the default comparison cases and the
-    design's road cases."""
-    cmp_mod = importlib.import_module("tracksusp.active.compare")
-    if not hasattr(cmp_mod, "_duration"):
-        pytest.skip("the comparison already uses RoadCase.duration")
-    length = float(np.max(vehicle.x) - np.min(vehicle.x))
-    for spec in cmp_mod._as_cases(None, None, vehicle, "rigid"):
-        case = RoadCase(spec.name, spec.road, spec.speeds)
-        assert (case.kind, case.end) == (spec.kind, spec.end)
-        for v in spec.speeds:
-            for quick in (False, True):
-                t = cmp_mod._duration(spec, v, None, quick, vehicle)
-                assert case.duration(v, length, quick) == t
-                assert case.settle(t) == min(cmp_mod._settle(spec, None), 0.5 * t)
-    rs = importlib.import_module("tracksusp.report_sections")
-    if hasattr(rs, "_case_duration"):
-        for case in vehicle.extras["roads"].values():
-            for v in case.speeds:
-                for quick in (False, True):
-                    t = case.duration(v, length, quick, rule=R.REPORT_DRIVE)
-                    assert t == rs._case_duration(case, v, quick)
-
-
 def test_study_drive_length_is_the_road_one(vehicle):
     from tracksusp.study.cases import drive_length
 
@@ -325,7 +299,7 @@ def test_uniform_cubic_uses_the_one_hermite():
 # the --road grammar
 # ---------------------------------------------------------------------------------------------
 def test_grammar_accepted_forms(vehicle, tmp_path):
-    roads = vehicle.extras["roads"]
+    roads = m113_design().roads
     c = parse_road("class_c", design_roads=roads)
     assert c is roads["class_c"]
     c = parse_road("class_c", design_roads=roads, speed=5.0)

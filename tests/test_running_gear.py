@@ -22,8 +22,9 @@ CHRONO = ("m113_chrono", "m113a", "marder")
 def test_static_arm_angles_carry_the_hull(name):
     """Force and pitch-moment balance of the arms' static wheel loads (independent of the
     solver: summed here from the derived loads)."""
-    v = load_design(name)
-    derived = v.extras["running_gear"]
+    design = load_design(name)
+    v = design.vehicle
+    derived = design.running_gear
     loads = np.array([d.load for d in derived])
     assert 2 * loads.sum() == pytest.approx(v.sprung_mass * GRAVITY, rel=1e-9)
     assert abs(2 * (loads * v.x).sum()) < 1e-8 * v.sprung_mass * GRAVITY * np.abs(v.x).max()
@@ -33,8 +34,9 @@ def test_static_arm_angles_carry_the_hull(name):
 def test_linear_model_of_the_derived_rates_reproduces_the_loads(name):
     """The linear static equilibrium with the derived wheel rates distributes the weight as
     the nonlinear arms do, to the arms' rate variation over the hull's pitch at rest."""
-    v = load_design(name)
-    loads = np.array([d.load for d in v.extras["running_gear"]])
+    design = load_design(name)
+    v = design.vehicle
+    loads = np.array([d.load for d in design.running_gear])
     lin = linear_model(v).static_equilibrium().force
     rates = v.stiffness
     spread = (rates.max() - rates.min()) / rates.mean()
@@ -42,10 +44,11 @@ def test_linear_model_of_the_derived_rates_reproduces_the_loads(name):
 
 
 def test_derived_stations_of_the_chrono_m113():
-    v = load_design("m113_chrono")
+    design = load_design("m113_chrono")
+    v = design.vehicle
     s1, s3 = v.stations[0], v.stations[2]
     # torsion damping at every wheel, plus the shock at 1, 2, 5
-    d = v.extras["running_gear"]
+    d = design.running_gear
     lever3 = d[2].lever
     assert s3.damper.average == pytest.approx(500.0 / lever3**2, rel=1e-12)
     assert s1.damper.average > s3.damper.average
@@ -59,13 +62,14 @@ def test_derived_stations_of_the_chrono_m113():
 
 
 def test_m113a_stops_and_clipped_shock():
-    v = load_design("m113a")
+    design = load_design("m113a")
+    v = design.vehicle
     s1 = v.stations[0]
     assert math.isfinite(s1.jounce_travel) and math.isfinite(s1.rebound_travel)
     assert s1.jounce_travel > 0.1 and 0.0 < s1.rebound_travel < 0.1
     vel = np.array(s1.damper.velocity_table)
     force = np.array(s1.damper.force_table)
-    c_t = 191.0 / v.extras["running_gear"][0].lever ** 2
+    c_t = 191.0 / design.running_gear[0].lever ** 2
     # beyond the clip speed the shock adds a constant: only the torsion damping's slope remains
     fast = vel > 0.5
     np.testing.assert_allclose(np.diff(force[fast]) / np.diff(vel[fast]), c_t, rtol=1e-9)

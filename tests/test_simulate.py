@@ -305,7 +305,7 @@ def test_undamped_free_run_conserves_energy(design):
     """No dampers, no lift-off, exact angles: T + m_s g z + Σ 2∫F ds is constant (the paper's
     T with the exact kinematics is conservative); spring energy ½Cs² or the integral of the
     scipy PCHIP of the table."""
-    v = _undamped(load_design(design))
+    v = _undamped(load_design(design).vehicle)
     tr = simulate(v, None, 1.0, 3.0, "nonlinear", phi0=2 * DEG, z0=0.01, lift_off=False)
     st0 = tr.meta["static"]
     if v.stations[0].spring_deflection is None:
@@ -643,7 +643,7 @@ def test_integrator_failure_reports_the_time(vehicle):
 
 
 def test_linear_characteristics_helpers():
-    real = load_design("m113_real")
+    real = load_design("m113_real").vehicle
     lin = linear_characteristics(real)
     assert all(s.spring_deflection is None for s in lin.stations)
     sym_d = symmetric_dampers(real)

@@ -229,7 +229,7 @@ def test_softer_springs_give_smaller_amplitude_on_the_paper_case(vehicle):
     """Fig. 13. At the paper-like case (2 Hz, ≈ 1.9 × the pitch frequency) the hull is in its
     isolation range, where a base-excited oscillator's transmissibility grows with stiffness:
     softer springs, smaller amplitude -- in the linear model and in the nonlinear one."""
-    from tracksusp.study import PAPER_CASE, paper_figure
+    from tracksusp.paper.study import PAPER_CASE, paper_figure
 
     amps = [_pitch_amp(scale_stiffness(vehicle, s), PAPER_CASE.speed) for s in (0.5, 1.0, 1.5)]
     assert amps[0] < amps[1] < amps[2]
@@ -251,7 +251,7 @@ def test_softer_springs_are_not_better_below_the_pitch_resonance(vehicle):
 def test_more_damping_lowers_the_resonant_amplitude(vehicle):
     """Fig. 14: the resonant (largest over speed) pitch amplitude falls as μ grows; in the
     isolation range (the paper-like case) more damping passes more road velocity: larger."""
-    from tracksusp.study import paper_figure
+    from tracksusp.paper.study import paper_figure
 
     fig = paper_figure(
         vehicle,
@@ -270,7 +270,7 @@ def test_more_damping_lowers_the_resonant_amplitude(vehicle):
 def test_amplitude_is_linear_in_road_amplitude_in_the_linear_model(vehicle):
     """Fig. 16: linear time histories scale exactly with h and match the exact steady state;
     the nonlinear model follows for small h and falls below once wheels lift off."""
-    from tracksusp.study import paper_figure
+    from tracksusp.paper.study import paper_figure
 
     lin = paper_figure(vehicle, 16, model="linear", values=[0.025, 0.05, 0.1])
     st = lin.steady.set_index("value")["pitch_amp"]
@@ -288,7 +288,7 @@ def test_amplitude_is_linear_in_road_amplitude_in_the_linear_model(vehicle):
 def test_response_frequency_is_the_excitation_frequency(vehicle):
     """Fig. 15: the steady response oscillates at q = 2πV/a, so its frequency RISES with speed
     (the paper's text says it falls); above resonance the amplitude falls with speed."""
-    from tracksusp.study import paper_figure
+    from tracksusp.paper.study import paper_figure
 
     fig = paper_figure(vehicle, 15, model="linear")
     st = fig.steady
@@ -375,8 +375,9 @@ def test_study_figures_draw_from_results(vehicle):
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
 
+    from tracksusp.paper.study import paper_figure
     from tracksusp.plots.study import plot_paper_figure, plot_ride_speed, plot_sweep
-    from tracksusp.study import paper_figure, ride_speed_table
+    from tracksusp.study import ride_speed_table
 
     fig = plot_paper_figure(paper_figure(vehicle, 16, model="linear", values=[0.05]))
     assert isinstance(fig, Figure) and len(fig.axes) == 2

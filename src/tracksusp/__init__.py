@@ -9,10 +9,10 @@ Quick start::
 """
 
 from tracksusp import analytic, lti
-from tracksusp.active.compare import compare
-from tracksusp.design import load_design, m113
+from tracksusp.design import Design, load_design, m113
 from tracksusp.errors import DesignError, NumericalError
 from tracksusp.sim import simulate
+from tracksusp.study.compare import compare
 from tracksusp.vehicle import CrewPoint, Damper, Station, Vehicle
 
 __version__ = "0.1.0"
@@ -24,6 +24,7 @@ __all__ = [
     "Station",
     "Damper",
     "CrewPoint",
+    "Design",
     "load_design",
     "m113",
     "analytic",

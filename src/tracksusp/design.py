@@ -1,33 +1,54 @@
-"""Design files: TOML in, a validated :class:`~tracksusp.vehicle.Vehicle` out.
+"""Design files: TOML in, a validated :class:`Design` out (and back to TOML).
 
 The format is documented in ``docs/design-files.md`` with the bundled M113 file as the example.
 Every error raises :class:`~tracksusp.errors.DesignError` naming the key path
 (``vehicle.stations[3].stiffness``; station numbers are 1-based like the paper's), the value and
 what was expected; unreadable TOML is reported with its line and column.
 
-Sections other than ``[design]``, ``[vehicle]`` and ``[assumptions]`` are parsed by the module
-that owns them (``[roads.NAME]`` by :mod:`tracksusp.road`, ``[active]`` and ``[controllers]`` by
-:mod:`tracksusp.active`) and stored, validated, in ``Vehicle.extras``.
+Sections other than ``[design]``, ``[vehicle]``, ``[assumptions]`` and ``[sources]`` are parsed by
+the module that owns them (``[roads.NAME]`` by :mod:`tracksusp.road`, ``[active]`` and
+``[controllers]`` by :mod:`tracksusp.active.spec`, ``[study]`` by :mod:`tracksusp.study.settings`)
+and stored, validated, in the :class:`Design`: a design is more than its vehicle.
+
+Layering: this module sits above the vehicle, the roads, the controller specs and the study
+settings (it imports their parsers) and below the studies, the report and the CLI, which take a
+:class:`Design` (or a bare :class:`~tracksusp.vehicle.Vehicle`, with default roads and
+controllers).
 """
 
 from __future__ import annotations
 
-import importlib
+import dataclasses
 import importlib.resources
 import math
 import re
 import tomllib
-from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from tracksusp.active.spec import ControllerSpec, parse_active_section, parse_controllers_section
+from tracksusp.controller import ActuatorSpec
 from tracksusp.errors import DesignError
+from tracksusp.road import RoadCase, parse_roads_section
 from tracksusp.running_gear import ArmMasses, arm_vehicle
+from tracksusp.study.settings import parse_study_section
 from tracksusp.torsion_arm import Shock, TorsionArm
 from tracksusp.track import Track, track_run
 from tracksusp.vehicle import CrewPoint, Damper, Station, Vehicle
 
-__all__ = ["load_design", "loads_design", "m113", "bundled_designs", "design_path"]
+__all__ = [
+    "Design",
+    "load_design",
+    "loads_design",
+    "save_design",
+    "dumps_toml",
+    "m113",
+    "m113_design",
+    "as_design",
+    "bundled_designs",
+    "design_path",
+]
 
 _TOP_KEYS = {
     "design",
@@ -64,13 +85,82 @@ _STATION_KEYS = {
 }
 _DAMPER_KEYS = {"stations", "compression", "rebound", "velocity", "force"}
 
-#: Section name -> (module, function) parsing it: ``f(table, keypath, base_dir) -> object``.
-_SECTION_PARSERS: dict[str, tuple[str, str]] = {
-    "roads": ("tracksusp.road", "parse_roads_section"),
-    "active": ("tracksusp.active.spec", "parse_active_section"),
-    "controllers": ("tracksusp.active.spec", "parse_controllers_section"),
-    "study": ("tracksusp.study", "parse_study_section"),
+#: Section name -> the parser its owner provides: ``f(table, keypath, base_dir, vehicle)``.
+_SECTION_PARSERS = {
+    "roads": parse_roads_section,
+    "active": parse_active_section,
+    "controllers": parse_controllers_section,
+    "study": parse_study_section,
 }
+
+
+@dataclass(frozen=True)
+class Design:
+    """A design file, validated: the vehicle and what the studies of it need.
+
+    Attributes
+    ----------
+    vehicle : Vehicle
+        The vehicle (``[design].name`` is its ``name``).
+    description : str
+        ``[design].description``.
+    roads : dict of str to RoadCase
+        ``[roads.NAME]`` (:func:`tracksusp.road.parse_roads_section`); empty when absent.
+    actuators : ActuatorSpec or None
+        ``[active]``; None when absent (the studies then use
+        :func:`tracksusp.active.spec.default_actuator`).
+    controllers : dict of str to ControllerSpec
+        ``[controllers.NAME]``; empty when absent (the defaults of
+        :func:`tracksusp.active.spec.default_controller_specs` are used).
+    study : dict
+        ``[study]`` settings (:func:`tracksusp.study.settings.parse_study_section`).
+    sources, assumptions : dict of str to str
+        Where each number comes from; what is assumed and why.
+    running_gear : tuple or None
+        What :func:`tracksusp.running_gear.arm_vehicle` derived from ``[vehicle.arm]``
+        (one :class:`~tracksusp.running_gear.DerivedStation` per station), else None.
+    source : str
+        The file it was read from (``"<string>"`` for text, ``""`` for a design made in code).
+    document : dict
+        The TOML document as read (what :meth:`to_toml` writes); not part of equality.
+    """
+
+    vehicle: Vehicle
+    description: str = ""
+    roads: dict[str, RoadCase] = field(default_factory=dict)
+    actuators: ActuatorSpec | None = None
+    controllers: dict[str, ControllerSpec] = field(default_factory=dict)
+    study: dict[str, Any] = field(default_factory=dict)
+    sources: dict[str, str] = field(default_factory=dict)
+    assumptions: dict[str, str] = field(default_factory=dict)
+    running_gear: tuple | None = None
+    source: str = field(default="", compare=False)
+    document: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
+
+    @property
+    def name(self) -> str:
+        """The design's name (the vehicle's)."""
+        return self.vehicle.name
+
+    def replace(self, **changes) -> Design:
+        """Return a copy with fields replaced (``dataclasses.replace``)."""
+        return dataclasses.replace(self, **changes)
+
+    def to_toml(self) -> str:
+        """The design as TOML text that :func:`loads_design` reads back to an equal Design.
+
+        Written from :attr:`document`, the tables the design was read from (a design file is
+        the authoritative form: ``[vehicle.arm]`` or ``[vehicle.dampers]`` describe a vehicle more
+        compactly than its stations). Standard library only.
+
+        Raises
+        ------
+        DesignError
+            For a design not read from TOML (no document to write).
+        """
+        if not self.document:
+            raise DesignError("design.document", None, "a design read from TOML (load_design)")
+        return dumps_toml(self.document)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -152,7 +242,7 @@ def _monotone_increasing(values: tuple[float, ...], path: str, strict: bool = Tr
 # ---------------------------------------------------------------------------------------------
 # the vehicle section
 # ---------------------------------------------------------------------------------------------
-def _parse_vehicle(doc: dict, name: str) -> Vehicle:
+def _parse_vehicle(doc: dict, name: str) -> tuple[Vehicle, list | None]:
     veh = _table(doc, "vehicle", "")
     _no_unknown(veh, _VEHICLE_KEYS, "vehicle")
     mass = _number(veh, "sprung_mass", "vehicle", minimum=0.0, unit="kg")
@@ -326,11 +416,10 @@ def _parse_vehicle(doc: dict, name: str) -> Vehicle:
         wheel_radius=wheel_radius,
         track=track,
     )
-    if arm_table is not None:
-        arm, shock_stations, masses = _parse_arm(arm_table, "vehicle.arm", len(stations))
-        vehicle, derived = arm_vehicle(vehicle, arm, shock_stations, masses)
-        vehicle = Vehicle(**{**vehicle.__dict__, "extras": {"running_gear": derived}})
-    return vehicle
+    if arm_table is None:
+        return vehicle, None
+    arm, shock_stations, masses = _parse_arm(arm_table, "vehicle.arm", len(stations))
+    return arm_vehicle(vehicle, arm, shock_stations, masses)
 
 
 _TRACK_KEYS = {
@@ -495,7 +584,7 @@ def _apply_dampers(dampers: dict, stations: list[Station]) -> list[Station]:
 # ---------------------------------------------------------------------------------------------
 # public entry points
 # ---------------------------------------------------------------------------------------------
-def loads_design(text: str, source: str = "<string>", base_dir: Path | None = None) -> Vehicle:
+def loads_design(text: str, source: str = "<string>", base_dir: Path | None = None) -> Design:
     """Parse a design from TOML text.
 
     Parameters
@@ -509,8 +598,8 @@ def loads_design(text: str, source: str = "<string>", base_dir: Path | None = No
 
     Returns
     -------
-    Vehicle
-        The validated vehicle; other sections in ``vehicle.extras``.
+    Design
+        The validated design.
     """
     try:
         doc = tomllib.loads(text)
@@ -523,7 +612,7 @@ def loads_design(text: str, source: str = "<string>", base_dir: Path | None = No
             f"line {lineno}" if lineno else "toml", bad, f"valid TOML ({exc})", source=source
         ) from None
     try:
-        return _from_document(doc, base_dir or Path.cwd())
+        return _from_document(doc, base_dir or Path.cwd(), source)
     except DesignError as exc:
         if exc.source is None:
             raise DesignError(exc.field, exc.value, exc.expected, source=source) from None
@@ -534,7 +623,7 @@ def loads_design(text: str, source: str = "<string>", base_dir: Path | None = No
 _DESIGN_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]{0,63}")
 
 
-def _from_document(doc: dict, base_dir: Path) -> Vehicle:
+def _from_document(doc: dict, base_dir: Path, source: str) -> Design:
     _no_unknown(doc, _TOP_KEYS, "")
     meta = _table(doc, "design", "", required=False) or {}
     _no_unknown(meta, {"name", "description"}, "design")
@@ -549,38 +638,34 @@ def _from_document(doc: dict, base_dir: Path) -> Vehicle:
     description = meta.get("description", "")
     if not isinstance(description, str):
         raise DesignError("design.description", description, "a string")
-    vehicle = _parse_vehicle(doc, name)
-
-    extras: dict[str, Any] = {"description": description, **vehicle.extras}
-    assumptions = doc.get("assumptions", {})
-    if not isinstance(assumptions, dict) or not all(
-        isinstance(v, str) for v in assumptions.values()
-    ):
-        raise DesignError(
-            "assumptions", assumptions, "a table of strings (value = why it is assumed)"
-        )
-    extras["assumptions"] = dict(assumptions)
-    sources = doc.get("sources", {})
-    if not isinstance(sources, dict) or not all(isinstance(v, str) for v in sources.values()):
-        raise DesignError(
-            "sources", sources, "a table of strings (value = where the number comes from)"
-        )
-    extras["sources"] = dict(sources)
-    for section, (module, func) in _SECTION_PARSERS.items():
-        if section in doc:
-            parser = _section_parser(section, module, func)
-            extras[section] = parser(doc[section], section, base_dir, vehicle)
-    return Vehicle(**{**vehicle.__dict__, "extras": extras})
-
-
-def _section_parser(section: str, module: str, func: str) -> Callable:
-    try:
-        return getattr(importlib.import_module(module), func)
-    except (ImportError, AttributeError):
-        raise DesignError(section, "...", "a section this version of tracksusp supports") from None
+    vehicle, running_gear = _parse_vehicle(doc, name)
+    texts = {}
+    for key, what in (("assumptions", "why it is assumed"), ("sources", "where it comes from")):
+        table = doc.get(key, {})
+        if not isinstance(table, dict) or not all(isinstance(v, str) for v in table.values()):
+            raise DesignError(key, table, f"a table of strings (value = {what})")
+        texts[key] = dict(table)
+    sections = {
+        key: parser(doc[key], key, base_dir, vehicle)
+        for key, parser in _SECTION_PARSERS.items()
+        if key in doc
+    }
+    return Design(
+        vehicle=vehicle,
+        description=description,
+        roads=sections.get("roads", {}),
+        actuators=sections.get("active"),
+        controllers=sections.get("controllers", {}),
+        study=sections.get("study", {}),
+        sources=texts["sources"],
+        assumptions=texts["assumptions"],
+        running_gear=None if running_gear is None else tuple(running_gear),
+        source=source,
+        document=doc,
+    )
 
 
-def load_design(path: str | Path) -> Vehicle:
+def load_design(path: str | Path) -> Design:
     """Read and validate a design file.
 
     Parameters
@@ -590,7 +675,7 @@ def load_design(path: str | Path) -> Vehicle:
 
     Returns
     -------
-    Vehicle
+    Design
 
     Raises
     ------
@@ -622,6 +707,118 @@ def design_path(name: str) -> Path:
     return Path(str(importlib.resources.files("tracksusp") / "designs" / f"{name}.toml"))
 
 
-def m113() -> Vehicle:
-    """The bundled M113 of the seed paper (``designs/m113.toml``)."""
+def m113_design() -> Design:
+    """The bundled M113 design of the seed paper (``designs/m113.toml``)."""
     return load_design(design_path("m113"))
+
+
+def m113() -> Vehicle:
+    """The bundled M113 of the seed paper (``designs/m113.toml``), its vehicle."""
+    return m113_design().vehicle
+
+
+def as_design(design: Design | Vehicle | str | Path | None) -> Design:
+    """A :class:`Design` from a Design, a bare Vehicle (no roads, default controllers), a design
+    file path or bundled name, or None (the bundled M113)."""
+    if design is None:
+        return m113_design()
+    if isinstance(design, Design):
+        return design
+    if isinstance(design, Vehicle):
+        return Design(design)
+    if isinstance(design, str | Path):
+        return load_design(design)
+    raise DesignError("design", type(design).__name__, "a Design, a Vehicle or a design file")
+
+
+def save_design(design: Design, path: str | Path) -> Path:
+    """Write ``design`` as a TOML design file (:meth:`Design.to_toml`); returns the path.
+
+    Relative paths inside the design (measured road profiles) stay as written: save next to
+    the original file, or load the copy with the original folder as ``base_dir``.
+    """
+    path = Path(path)
+    path.write_text(design.to_toml(), encoding="utf-8")
+    return path
+
+
+# ---------------------------------------------------------------------------------------------
+# a TOML writer (standard library only: tomllib reads, nothing in it writes)
+# ---------------------------------------------------------------------------------------------
+_BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")
+
+
+def _key(key: str) -> str:
+    return key if _BARE_KEY.fullmatch(key) else _string(key)
+
+
+def _string(text: str) -> str:
+    out = ['"']
+    for ch in text:
+        if ch in '"\\':
+            out.append("\\" + ch)
+        elif ch == "\n":
+            out.append("\\n")
+        elif ch == "\t":
+            out.append("\\t")
+        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
+            out.append(f"\\u{ord(ch):04x}")
+        else:
+            out.append(ch)
+    out.append('"')
+    return "".join(out)
+
+
+def _value(value: Any, where: str) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return repr(value)
+    if isinstance(value, str):
+        return _string(value)
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_value(v, f"{where}[{i}]") for i, v in enumerate(value)) + "]"
+    if isinstance(value, dict):
+        items = ", ".join(f"{_key(k)} = {_value(v, f'{where}.{k}')}" for k, v in value.items())
+        return "{" + items + "}"
+    raise DesignError(where, value, "a TOML value (string, number, boolean, list or table)")
+
+
+def _is_table_array(value: Any) -> bool:
+    return isinstance(value, list) and bool(value) and all(isinstance(v, dict) for v in value)
+
+
+def _emit_table(table: dict, path: list[str], lines: list[str]) -> None:
+    subs = []
+    for k, v in table.items():
+        if isinstance(v, dict) or _is_table_array(v):
+            subs.append((k, v))
+        else:
+            lines.append(f"{_key(k)} = {_value(v, '.'.join([*path, k]))}")
+    for k, v in subs:
+        name = ".".join(_key(p) for p in [*path, k])
+        if isinstance(v, dict):
+            lines.extend(["", f"[{name}]"])
+            _emit_table(v, [*path, k], lines)
+        else:
+            for item in v:
+                lines.extend(["", f"[[{name}]]"])
+                _emit_table(item, [*path, k], lines)
+
+
+def dumps_toml(document: dict) -> str:
+    """TOML text of a document of tables, arrays, strings, numbers and booleans.
+
+    ``tomllib.loads(dumps_toml(doc)) == doc`` for every document ``tomllib`` returns (without
+    dates): floats are written with :func:`repr` (shortest round-tripping form), ``inf`` and
+    ``nan`` as TOML's special floats, strings with TOML basic-string escapes.
+    """
+    lines: list[str] = []
+    _emit_table(document, [], lines)
+    return "\n".join(lines).lstrip("\n") + "\n"

@@ -12,7 +12,7 @@ Variants for studies are made with :func:`dataclasses.replace` or the helpers
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -163,9 +163,6 @@ class Vehicle:
     track : tracksusp.track.Track or None
         The track as it acts on the hull (static tension at the end stations, shoe bridging);
         used by the models only when asked (``track=True``).
-    extras : dict
-        The design file's other sections, already validated by their owners
-        (``roads``, ``active``, ``controllers``, ...), and ``assumptions`` / ``sources`` text.
     """
 
     name: str
@@ -177,7 +174,6 @@ class Vehicle:
     crew: tuple[CrewPoint, ...] = ()
     wheel_radius: float = 0.0
     track: Any = None
-    extras: dict[str, Any] = field(default_factory=dict, compare=False, hash=False)
 
     def __post_init__(self):
         check_positive("sprung_mass", self.sprung_mass, "kg")

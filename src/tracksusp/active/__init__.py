@@ -1,14 +1,14 @@
 """Active and semi-active suspension: actuators, the controller interface, controllers.
 
-Every controller implements :class:`~tracksusp.active.base.Controller`, so passive, skyhook,
+Every controller implements :class:`~tracksusp.controller.Controller`, so passive, skyhook,
 LQR and MPC are interchangeable in :func:`tracksusp.simulate` and in studies. The controller's
 model is the LTI ``hull_model(..., actuators=...)``; the simulated plant is the nonlinear model.
 
 =================================  ==========================================================
 module                             contents
 =================================  ==========================================================
-:mod:`~tracksusp.active.base`      ``ActuatorSpec``, ``Measurement``, ``Controller``,
-                                   ``Passive``
+:mod:`~tracksusp.controller`       ``ActuatorSpec``, ``Measurement``, ``Controller``,
+                                   ``Passive`` (below the simulator and the controllers)
 :mod:`~tracksusp.active.skyhook`   ``Skyhook`` (semi-active)
 :mod:`~tracksusp.active.model`     ``design_model``: LTI hull + actuator lag, sampled
 :mod:`~tracksusp.active.preview`   ``road_preview``: the road known ahead, as a linear model
@@ -17,19 +17,19 @@ module                             contents
 :mod:`~tracksusp.active.lqg`       ``LQG`` (Kalman filter on realistic sensors)
 :mod:`~tracksusp.active.mpc`       ``MPC`` (CasADi QP solvers or the dual active-set solver)
 :mod:`~tracksusp.active.spec`      design-file sections ``[active]``, ``[controllers]``
-:mod:`~tracksusp.active.compare`   ``compare``: the comparison table
-:mod:`~tracksusp.active.ride_speed` ride-limited speed (6 W) with active suspension
 =================================  ==========================================================
+
+The comparison of these controllers (:func:`tracksusp.compare`) and the ride-limited speed with
+active suspension are studies: :mod:`tracksusp.study.compare`, :mod:`tracksusp.study.active_speed`.
 """
 
-from tracksusp.active.base import ActuatorSpec, Controller, Measurement, Passive
-from tracksusp.active.compare import compare
 from tracksusp.active.cost import CostWeights
 from tracksusp.active.lqg import LQG
 from tracksusp.active.lqr import LQR
 from tracksusp.active.mpc import MPC
 from tracksusp.active.skyhook import Skyhook
 from tracksusp.active.spec import build_controller, controllers_for
+from tracksusp.controller import ActuatorSpec, Controller, Measurement, Passive
 
 __all__ = [
     "ActuatorSpec",
@@ -41,7 +41,6 @@ __all__ = [
     "LQG",
     "MPC",
     "CostWeights",
-    "compare",
     "build_controller",
     "controllers_for",
 ]

@@ -33,10 +33,10 @@ import math
 import control
 import numpy as np
 
-from tracksusp.active.base import ActuatorSpec, Controller, Measurement
 from tracksusp.active.cost import CostWeights
 from tracksusp.active.lqr import LQR, _corner_track, preview_gain, road_cost_terms
 from tracksusp.active.preview import road_preview
+from tracksusp.controller import ActuatorSpec, Controller, Measurement
 from tracksusp.errors import DesignError, NumericalError, check_nonnegative, check_positive
 from tracksusp.road import iso8608_gd
 from tracksusp.vehicle import Vehicle

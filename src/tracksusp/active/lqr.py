@@ -21,10 +21,10 @@ from __future__ import annotations
 import control
 import numpy as np
 
-from tracksusp.active.base import ActuatorSpec, Controller, Measurement
 from tracksusp.active.cost import CostMatrices, CostWeights, cost_matrices
 from tracksusp.active.model import DesignModel, design_model
 from tracksusp.active.preview import RoadPreview, preview_kind, road_preview
+from tracksusp.controller import ActuatorSpec, Controller, Measurement
 from tracksusp.errors import NumericalError, check_positive
 from tracksusp.vehicle import Vehicle
 

@@ -18,14 +18,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from tracksusp.active.base import ActuatorSpec, Controller, Measurement
 from tracksusp.active.cost import CostWeights, cost_matrices
 from tracksusp.active.lqr import _corner_track, dlqr_gain
 from tracksusp.active.model import design_model
 from tracksusp.active.mpc_qp import build_layout, road_terms
 from tracksusp.active.preview import preview_kind, road_preview
 from tracksusp.active.qp_solvers import SOLVERS, make_solver
+from tracksusp.controller import ActuatorSpec, Controller, Measurement
 from tracksusp.errors import DesignError, check_positive
+from tracksusp.geometry import hull_geometry
 from tracksusp.vehicle import Vehicle
 
 __all__ = ["MPC", "DEFAULT_SOLVER"]
@@ -244,6 +245,4 @@ class MPC(Controller):
 
 
 def _corner_station(model) -> np.ndarray:
-    from tracksusp.geometry import hull_geometry
-
     return hull_geometry(model.vehicle, model.dofs).station

@@ -112,7 +112,7 @@ class RoadPreview:
         return out
 
     def from_measurement(self, m) -> np.ndarray:
-        """ξ_k from a :class:`~tracksusp.active.base.Measurement` (its road now and preview)."""
+        """ξ_k from a :class:`~tracksusp.controller.Measurement` (its road now and preview)."""
         if self.kind == "none":
             return np.asarray(m.w, dtype=float).copy()
         w_ahead, _ = m.preview(self.source_tau)

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tracksusp.active.base import ActuatorSpec, Controller, Measurement
+from tracksusp.controller import ActuatorSpec, Controller, Measurement
 from tracksusp.errors import DesignError, check_nonnegative, check_positive
 from tracksusp.geometry import hull_geometry
 from tracksusp.vehicle import Vehicle

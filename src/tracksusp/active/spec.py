@@ -1,6 +1,6 @@
 """Design-file sections ``[active]`` and ``[controllers.*]``, and building controllers from them.
 
-``[active]`` (an :class:`~tracksusp.active.base.ActuatorSpec`)::
+``[active]`` (an :class:`~tracksusp.controller.ActuatorSpec`)::
 
     [active]
     stations = [1, 2, 3, 4, 5]   # 1-based stations with an actuator (both sides)
@@ -60,8 +60,13 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from tracksusp.active.base import ActuatorSpec, Controller, Passive
 from tracksusp.active.cost import TERMS, CostWeights
+from tracksusp.active.lqg import LQG
+from tracksusp.active.lqr import LQR
+from tracksusp.active.mpc import MPC
+from tracksusp.active.qp_solvers import SOLVERS
+from tracksusp.active.skyhook import Skyhook
+from tracksusp.controller import ActuatorSpec, Controller, Passive
 from tracksusp.errors import DesignError
 
 __all__ = [
@@ -196,9 +201,24 @@ def default_actuator(vehicle) -> ActuatorSpec:
     return ActuatorSpec(tuple(range(1, vehicle.n_stations + 1)), 10.0e3, 10.0, True)
 
 
-def actuator_for(vehicle) -> ActuatorSpec:
-    """The vehicle's ``[active]`` actuators, or :func:`default_actuator`."""
-    act = vehicle.extras.get("active") if vehicle.extras else None
+def _split(design) -> tuple:
+    """``(vehicle, actuators, controller specs)`` of a Design, or of a bare Vehicle.
+
+    Duck-typed on :class:`tracksusp.design.Design` (``vehicle``, ``actuators``,
+    ``controllers``): the design loader imports this module, so it cannot import the loader.
+    """
+    vehicle = getattr(design, "vehicle", design)
+    return vehicle, getattr(design, "actuators", None), getattr(design, "controllers", None)
+
+
+def actuator_for(design) -> ActuatorSpec:
+    """The design's ``[active]`` actuators, or :func:`default_actuator` (for a bare Vehicle too).
+
+    Parameters
+    ----------
+    design : Design or Vehicle
+    """
+    vehicle, act, _ = _split(design)
     return act if isinstance(act, ActuatorSpec) else default_actuator(vehicle)
 
 
@@ -296,8 +316,6 @@ def _parse_one(name: str, table: dict, path: str, vehicle) -> ControllerSpec:
                 raise DesignError(f"{path}.horizon", h, "an integer >= 1 (samples)")
             o["horizon"] = h
         if "solver" in table:
-            from tracksusp.active.qp_solvers import SOLVERS
-
             if table["solver"] not in SOLVERS:
                 raise DesignError(f"{path}.solver", table["solver"], "one of " + ", ".join(SOLVERS))
             o["solver"] = table["solver"]
@@ -336,50 +354,44 @@ def default_controller_specs() -> dict:
     }
 
 
-def build_controller(spec: ControllerSpec, vehicle, actuator: ActuatorSpec | None = None):
-    """The :class:`Controller` described by ``spec`` for ``vehicle``.
+def build_controller(spec: ControllerSpec, design, actuator: ActuatorSpec | None = None):
+    """The :class:`Controller` described by ``spec`` for ``design``.
 
     Parameters
     ----------
     spec : ControllerSpec
-    vehicle : Vehicle
+    design : Design or Vehicle
     actuator : ActuatorSpec, optional
-        The active controllers' actuators; default :func:`actuator_for` the vehicle.
+        The active controllers' actuators; default :func:`actuator_for` the design.
     """
+    vehicle = _split(design)[0]
     o = dict(spec.options)
     if spec.kind == "passive":
         return Passive(o.get("dt", 0.02))
     o.setdefault("wheels", default_wheels(vehicle))
     if spec.kind == "skyhook":
-        from tracksusp.active.skyhook import Skyhook
-
         return Skyhook(vehicle, name=spec.name, **o)
-    actuator = actuator or actuator_for(vehicle)
+    actuator = actuator or actuator_for(design)
     if spec.kind == "lqr":
-        from tracksusp.active.lqr import LQR
-
         return LQR(vehicle, actuator, name=spec.name, **o)
     if spec.kind == "lqg":
-        from tracksusp.active.lqg import LQG
-
         return LQG(vehicle, actuator, name=spec.name, **o)
     if spec.kind == "mpc":
-        from tracksusp.active.mpc import MPC
-
         return MPC(vehicle, actuator, name=spec.name, **o)
     raise DesignError("controller", spec.kind, "one of " + ", ".join(CONTROLLER_TYPES))
 
 
-def controllers_for(vehicle, names=None) -> dict[str, Controller]:
+def controllers_for(design, names=None) -> dict[str, Controller]:
     """Controllers of a design (its ``[controllers]``, else the defaults), by name.
 
     Parameters
     ----------
-    vehicle : Vehicle
+    design : Design or Vehicle
+        A bare Vehicle has the default controllers and actuators.
     names : iterable of str, optional
         Which to build (default all); ``"passive"`` is always available.
     """
-    specs = dict(vehicle.extras.get("controllers") or {}) if vehicle.extras else {}
+    specs = dict(_split(design)[2] or {})
     if not specs:
         specs = default_controller_specs()
     specs.setdefault("passive", ControllerSpec("passive", "passive"))
@@ -391,5 +403,5 @@ def controllers_for(vehicle, names=None) -> dict[str, Controller]:
         spec = specs.get(n) or defaults.get(n)
         if spec is None:
             raise DesignError("controllers", n, "one of " + ", ".join(sorted(set(specs))))
-        out[n] = build_controller(spec, vehicle)
+        out[n] = build_controller(spec, design)
     return out

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from tracksusp.design import load_design, m113
+from tracksusp.design import Design, as_design
 from tracksusp.errors import DesignError
 from tracksusp.jsonable import to_jsonable
 from tracksusp.vehicle import Vehicle
@@ -17,6 +17,7 @@ from tracksusp.vehicle import Vehicle
 __all__ = [
     "add_design_argument",
     "load_vehicle",
+    "load_design_arg",
     "parse_range",
     "print_json",
     "add_command",
@@ -47,9 +48,14 @@ def add_design_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def load_design_arg(args) -> Design:
+    """The design named by ``args.design`` (the bundled M113 when omitted)."""
+    return as_design(args.design)
+
+
 def load_vehicle(args) -> Vehicle:
-    """The vehicle named by ``args.design`` (the bundled M113 when omitted)."""
-    return m113() if args.design is None else load_design(args.design)
+    """The vehicle of the design named by ``args.design`` (the bundled M113 when omitted)."""
+    return load_design_arg(args).vehicle
 
 
 def parse_range(text: str, name: str, positive: bool = True) -> np.ndarray:

@@ -16,6 +16,7 @@ from tracksusp.fileio import atomic_path
 from tracksusp.linear.cases import as_model
 from tracksusp.linear.charts import avoidance_chart_data, avoidance_chart_maps
 from tracksusp.linear.outputs import output_names
+from tracksusp.plots.frequency import plot_avoidance_chart
 
 EXAMPLES = """  tracksusp chart --height 0.1 --limit-pitch-deg 3 -o chart.png
   tracksusp chart --height 0.1 --limit-pitch-deg 3 --limit-acc 2.5 --wavelengths 2:40 --max-speed-kmh 70
@@ -107,8 +108,6 @@ def run(args) -> int:
         limits["travel"] = check_positive("--limit-travel", args.limit_travel, "fraction")
     data, bands = avoidance_chart_data(vehicle, lam, h, limits, vmax, model)
     if args.output:
-        from tracksusp.plots.frequency import plot_avoidance_chart  # matplotlib: only for -o
-
         maps, map_bands = avoidance_chart_maps(vehicle, lam, h, limits, vmax, model, bands)
         fig = plot_avoidance_chart(maps, map_bands)
         with atomic_path(args.output) as tmp:

@@ -5,12 +5,10 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from tracksusp.active.compare import comparison_table, pitch_acc_psd, run_comparison
-from tracksusp.active.ride_speed import active_ride_speeds
 from tracksusp.commands._common import (
     add_command,
     add_design_argument,
-    load_vehicle,
+    load_design_arg,
     parse_range,
     print_json,
 )
@@ -21,6 +19,8 @@ from tracksusp.plots.active import (
     plot_reductions,
     plot_ride_speeds,
 )
+from tracksusp.study.active_speed import active_ride_speeds
+from tracksusp.study.compare import comparison_table, pitch_acc_psd, run_comparison
 
 EXAMPLES = """  tracksusp compare                      the M113 with the default actuators and controllers
   tracksusp compare m113_active --quick   the active-suspension design, short drives
@@ -74,12 +74,12 @@ def _names(text):
 
 
 def run(args) -> int:
-    vehicle = load_vehicle(args)
+    design = load_design_arg(args)
     speeds = None
     if args.speeds_kmh is not None:
         speeds = parse_range(args.speeds_kmh, "--speeds-kmh") / 3.6
     runs = run_comparison(
-        vehicle,
+        design,
         roads=_names(args.roads),
         speeds=speeds,
         controllers=_names(args.controllers),
@@ -93,7 +93,7 @@ def run(args) -> int:
     if args.ride_speed:
         ctrl = [c for c in (_names(args.controllers) or ["lqr", "mpc"]) if c != "passive"]
         ride = active_ride_speeds(
-            vehicle,
+            design,
             _names(args.ride_speed),
             ctrl,
             model=args.model,
@@ -112,7 +112,7 @@ def run(args) -> int:
         else:
             print_json(rows)
         return 0
-    _print_table(vehicle.name, table)
+    _print_table(design.name, table)
     if ride is not None:
         print("\nride-limited speed (6 W absorbed power at the driver):")
         for _, r in ride.iterrows():

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from tracksusp.commands._common import add_command, add_design_argument, load_vehicle, print_json
+from tracksusp.commands._common import add_command, add_design_argument, load_design_arg, print_json
 from tracksusp.errors import DesignError
 from tracksusp.fileio import check_output_folder, safe_folder_name
 from tracksusp.report import build_report
@@ -42,12 +42,12 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    vehicle = load_vehicle(args)
+    design = load_design_arg(args)
     if args.output is not None and not str(args.output).strip():
         raise DesignError("--output", args.output, "a folder name")
-    out = Path(args.output) if args.output else Path("reports") / safe_folder_name(vehicle.name)
+    out = Path(args.output) if args.output else Path("reports") / safe_folder_name(design.name)
     check_output_folder(out, force=args.force, field="--output")
-    metrics = build_report(vehicle, out, quick=args.quick, force=args.force)
+    metrics = build_report(design, out, quick=args.quick, force=args.force)
     if args.json:
         print_json(metrics)
     else:

@@ -16,6 +16,7 @@ from tracksusp.errors import check_positive
 from tracksusp.fileio import atomic_path, atomic_write_text
 from tracksusp.linear.cases import as_model
 from tracksusp.linear.transmissibility import response_table, speed_sweep, transmissibility
+from tracksusp.plots.frequency import plot_transmissibility
 
 EXAMPLES = """  tracksusp response --speed-kmh 20 --wavelength 2:40
   tracksusp response --speed-kmh 10,30,50 --wavelength 2:40:200 --plot pitch.png
@@ -95,8 +96,6 @@ def run(args) -> int:
         print(f"wrote {args.csv} ({len(table['rows'])} rows)")
         return 0
     if args.plot:
-        from tracksusp.plots.frequency import plot_transmissibility  # matplotlib: only for --plot
-
         if len(lam) > 1:
             curves = [
                 transmissibility(vehicle, s / 3.6, wavelength=lam, output=args.output, model=model)

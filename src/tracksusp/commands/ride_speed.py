@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from tracksusp.commands._common import add_command, add_design_argument, load_vehicle, print_json
+from tracksusp.commands._common import add_command, add_design_argument, load_design_arg, print_json
 from tracksusp.design import load_design
 from tracksusp.errors import DesignError
 from tracksusp.fileio import atomic_path
@@ -55,11 +55,12 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    vehicle = load_vehicle(args)
-    settings = vehicle.extras.get("study") or {}
+    design = load_design_arg(args)
+    vehicle = design.vehicle
+    settings = design.study
     designs = {vehicle.name: vehicle}
     for d in args.compare:
-        v = load_design(d)
+        v = load_design(d).vehicle
         designs[v.name if v.name not in designs else d] = v
     classes = args.classes.split(",") if args.classes else settings.get("classes", list("ABCDEFGH"))
     classes = [c.strip().upper() for c in classes if c.strip()]

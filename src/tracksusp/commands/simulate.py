@@ -7,10 +7,18 @@ import math
 
 import numpy as np
 
-from tracksusp.commands._common import add_command, add_design_argument, load_vehicle, print_json
+from tracksusp.commands._common import (
+    add_command,
+    add_design_argument,
+    load_design_arg,
+    print_json,
+)
+from tracksusp.design import Design, as_design
 from tracksusp.errors import check_positive
 from tracksusp.fileio import atomic_path
+from tracksusp.plots.time import plot_trajectory
 from tracksusp.road import ROAD_SPEC_HELP, RoadCase, parse_road
+from tracksusp.sim import simulate
 
 EXAMPLES = (
     """  tracksusp simulate --road sine:h=0.1,a=8 --speed-kmh 30 --duration 10
@@ -73,13 +81,15 @@ def vehicle_wheel_radius(vehicle) -> float:
     return getattr(vehicle, "wheel_radius", None) or _FALLBACK_WHEEL_RADIUS
 
 
-def road_case(spec: str | None, vehicle, speed: float | None, duration: float) -> RoadCase:
+def road_case(spec: str | None, design, speed: float | None, duration: float) -> RoadCase:
     """The road case of ``--road`` (:func:`tracksusp.road.parse_road`), its speed resolved.
 
+    ``design`` is a :class:`~tracksusp.design.Design` (or a bare Vehicle: no road cases).
     ``spec`` None: the design's first road case, else ``sine:h=0.1,a=8``. ``speed`` (m/s) None:
     a design road case's first speed, else 20 km/h. The returned case has one speed.
     """
-    cases = vehicle.extras.get("roads") or {}
+    design: Design = as_design(design)
+    vehicle, cases = design.vehicle, design.roads
     if spec is None:
         spec = next(iter(cases)) if cases else "sine:h=0.1,a=8"
     if speed is None and spec.strip() not in cases:
@@ -129,13 +139,12 @@ def summary(traj) -> dict:
 
 
 def run(args) -> int:
-    vehicle = load_vehicle(args)
+    design = load_design_arg(args)
+    vehicle = design.vehicle
     duration = check_positive("--duration", args.duration, "s")
     speed = None if args.speed_kmh is None else check_positive("--speed-kmh", args.speed_kmh) / 3.6
-    case = road_case(args.road, vehicle, speed, duration)
+    case = road_case(args.road, design, speed, duration)
     road, speed, name = case.road, case.speeds[0], case.name
-    from tracksusp.sim import simulate
-
     dofs = ("bounce", "pitch", "roll") if args.roll else ("bounce", "pitch")
     traj = simulate(
         vehicle,
@@ -152,8 +161,6 @@ def run(args) -> int:
     if args.csv:
         traj.to_csv(args.csv)
     if args.plot:
-        from tracksusp.plots.time import plot_trajectory
-
         fig = plot_trajectory(traj)
         with atomic_path(args.plot) as tmp:
             fig.savefig(tmp, dpi=120)

@@ -8,13 +8,18 @@ import sys
 from tracksusp.commands._common import (
     add_command,
     add_design_argument,
-    load_vehicle,
+    load_design_arg,
     parse_range,
     print_json,
 )
 from tracksusp.commands.simulate import vehicle_wheel_radius
+from tracksusp.design import Design
 from tracksusp.errors import DesignError
+from tracksusp.fileio import atomic_path
+from tracksusp.plots.study import plot_sweep
 from tracksusp.road import ROAD_SPEC_HELP, parse_road
+from tracksusp.study import SweepInterrupted, sweep
+from tracksusp.study.parameters import parameter
 
 EXAMPLES = (
     """  tracksusp sweep --param stiffness_scale=0.5:1.5:11 --speed-kmh 10:60:11 --road C -o results.csv
@@ -107,8 +112,6 @@ def register(sub) -> None:
 
 
 def _parse_param(text: str, modifiers=None):
-    from tracksusp.study.parameters import parameter
-
     if "=" not in text:
         raise DesignError("--param", text, "NAME=VALUES, e.g. stiffness_scale=0.5:1.5:11")
     name, spec = (s.strip() for s in text.split("=", 1))
@@ -125,11 +128,11 @@ def _parse_param(text: str, modifiers=None):
 _REALISATION_KEYS = re.compile(r"(^|[,:])\s*(seed|length)\s*=")
 
 
-def _parse_road(text, vehicle):
+def _parse_road(text, design: Design):
     """``(name, RoadCase)`` of one ``--road`` (the one grammar, :func:`tracksusp.road.parse_road`)."""
     if not isinstance(text, str):  # a road object from the design's [study] table
         return str(getattr(text, "name", text)), text
-    design_roads = vehicle.extras.get("roads") or {}
+    vehicle, design_roads = design.vehicle, design.roads
     case = parse_road(
         text,
         design_roads=design_roads,
@@ -161,10 +164,9 @@ def _workers(args):
 
 
 def run(args) -> int:
-    from tracksusp.study import SweepInterrupted, sweep
-
-    vehicle = load_vehicle(args)
-    settings = vehicle.extras.get("study") or {}
+    design = load_design_arg(args)
+    vehicle = design.vehicle
+    settings = design.study
     params = dict(settings.get("params", {}))
     for text in args.param:
         name, values = _parse_param(text)
@@ -178,7 +180,7 @@ def run(args) -> int:
             "--speed-kmh", None, "speeds in km/h, e.g. 10:60:11 (or study.speed_kmh in the design)"
         )
     road_args = args.road or settings.get("roads", [])
-    roads = dict(_parse_road(r, vehicle) for r in road_args) or None
+    roads = dict(_parse_road(r, design) for r in road_args) or None
     metrics = (
         [m.strip() for m in args.metrics.split(",") if m.strip()]
         if args.metrics
@@ -227,9 +229,6 @@ def run(args) -> int:
 
 
 def _plot(df, params, metrics, path):
-    from tracksusp.fileio import atomic_path
-    from tracksusp.plots.study import plot_sweep
-
     skip = {"case", "road", "controller", "speed", "speed_kmh", "seed", "key", "error", *params}
     metric_cols = [c for c in df.columns if c not in skip and df[c].dtype.kind in "fi"]
     if not metric_cols:

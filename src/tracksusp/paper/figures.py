@@ -195,7 +195,7 @@ def real_characteristics_vehicle(vehicle: Vehicle) -> tuple[Vehicle, bool]:
     """
     if all(st.spring_force is not None for st in vehicle.stations):
         return vehicle, False
-    ref = load_design("m113_real")
+    ref = load_design("m113_real").vehicle
     table = ref.stations[0]
     stations = tuple(
         dataclasses.replace(
@@ -210,7 +210,7 @@ def real_characteristics_vehicle(vehicle: Vehicle) -> tuple[Vehicle, bool]:
 
 def _vehicle(vehicle, default: str) -> Vehicle:
     if vehicle is None:
-        return m113() if default == "m113" else load_design(default)
+        return m113() if default == "m113" else load_design(default).vehicle
     if not isinstance(vehicle, Vehicle):
         raise DesignError("vehicle", vehicle, "a tracksusp Vehicle or None")
     return vehicle

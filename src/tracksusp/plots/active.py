@@ -1,6 +1,6 @@
 """Figures of the active-suspension comparison: pitch acceleration against the passive vehicle.
 
-Each function takes computed results (:class:`~tracksusp.active.compare.ComparisonRun` lists,
+Each function takes computed results (:class:`~tracksusp.study.compare.ComparisonRun` lists,
 PSD arrays, the comparison table) and returns a :class:`matplotlib.figure.Figure`; nothing is
 computed here beyond unit conversion for the labels.
 """
@@ -62,7 +62,7 @@ def plot_pitch_acc_psd(psds: dict, title: str = "", f_max: float = 20.0) -> Figu
     ----------
     psds : dict of str to (ndarray, ndarray)
         Controller name → ``(f, psd)`` in Hz and (rad/s²)²/Hz
-        (:func:`tracksusp.active.compare.pitch_acc_psd`).
+        (:func:`tracksusp.study.compare.pitch_acc_psd`).
     title : str
     f_max : float
         Upper frequency shown (Hz).
@@ -118,7 +118,7 @@ def plot_reductions(table, metric: str = "pitch_acc_reduction") -> Figure:
 
 def plot_ride_speeds(table) -> Figure:
     """Ride-limited speed (6 W) per ISO 8608 class and controller
-    (:func:`tracksusp.active.ride_speed.active_ride_speeds`); bars not reaching the limit
+    (:func:`tracksusp.study.active_speed.active_ride_speeds`); bars not reaching the limit
     within the searched range are drawn at the range top, hatched."""
     classes = list(dict.fromkeys(table["road_class"]))
     names = list(dict.fromkeys(table["controller"]))

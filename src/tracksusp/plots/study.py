@@ -1,6 +1,6 @@
 """Figures of the studies: the paper's Figs. 13–16, sweep curves, ride-limited speed charts.
 
-Each function takes computed results (:class:`tracksusp.study.FigureData`, a sweep DataFrame,
+Each function takes computed results (:class:`tracksusp.paper.study.FigureData`, a sweep DataFrame,
 a :func:`tracksusp.study.ride_speed_table`) and returns a ``matplotlib.figure.Figure``; degrees
 and km/h appear only in the labels.
 """
@@ -44,7 +44,7 @@ def plot_paper_figure(data) -> Figure:
 
     Parameters
     ----------
-    data : tracksusp.study.FigureData
+    data : tracksusp.paper.study.FigureData
         From :func:`tracksusp.paper.study.paper_figure`.
 
     Returns

@@ -14,6 +14,7 @@ from typing import Any
 import pandas as pd
 from matplotlib.figure import Figure
 
+from tracksusp.design import Design
 from tracksusp.vehicle import Vehicle
 
 __all__ = ["Text", "Table", "FigureBlock", "Section", "ReportContext"]
@@ -69,11 +70,12 @@ class Section:
 
 @dataclass
 class ReportContext:
-    """What section builders share: the vehicle, the mode, the metrics collected, progress.
+    """What section builders share: the design, the mode, the metrics collected, progress.
 
     Attributes
     ----------
-    vehicle : Vehicle
+    design : Design
+        The design (its vehicle is :attr:`vehicle`).
     quick : bool
         Coarser grids and shorter simulations.
     metrics : dict
@@ -82,7 +84,12 @@ class ReportContext:
         Called with a message at each long step.
     """
 
-    vehicle: Vehicle
+    design: Design
     quick: bool = False
     metrics: dict[str, Any] = field(default_factory=dict)
     progress: Callable[[str], None] = lambda msg: None
+
+    @property
+    def vehicle(self) -> Vehicle:
+        """The design's vehicle."""
+        return self.design.vehicle

@@ -238,6 +238,23 @@ class Iso8608Road(Profile):
     _seed_used: int | None = field(init=False, repr=False)
     _cubic: _UniformCubic = field(init=False, repr=False)
 
+    #: The parameters that define a realisation (with its phases), for ``==`` and ``hash``.
+    _KEY_FIELDS: ClassVar[tuple[str, ...]] = (
+        "road_class", "length", "seed", "gd_n0", "band", "dx", "waviness", "outside",
+    )  # fmt: skip
+
+    def __eq__(self, other) -> bool:
+        """Value equality: the same parameters and the same realisation (wavenumbers,
+        amplitudes, phases), so two designs read from the same file compare equal."""
+        if type(other) is not type(self):
+            return NotImplemented
+        return all(getattr(self, k) == getattr(other, k) for k in self._KEY_FIELDS) and all(
+            np.array_equal(getattr(self, k), getattr(other, k)) for k in ("_n", "_amp", "_theta")
+        )
+
+    def __hash__(self) -> int:
+        return hash(tuple(getattr(self, k) for k in self._KEY_FIELDS))
+
     def __post_init__(self) -> None:
         s = object.__setattr__
         if self.gd_n0 is None:

@@ -22,6 +22,7 @@ import numpy as np
 
 from tracksusp.errors import DesignError
 from tracksusp.fileio import atomic_path
+from tracksusp.plots.time import plot_trajectory
 from tracksusp.signals import canonical, unit
 
 __all__ = ["Trajectory"]
@@ -182,9 +183,6 @@ class Trajectory:
         -------
         matplotlib.figure.Figure
         """
-        # matplotlib is heavy and optional: imported only when a figure is asked for
-        from tracksusp.plots.time import plot_trajectory
-
         return plot_trajectory(self, signals, title=title)
 
     def to_csv(self, path, signals: Iterable[str] | None = None) -> None:

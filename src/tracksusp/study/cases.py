@@ -18,6 +18,7 @@ from tracksusp import ride
 from tracksusp import road as _road
 from tracksusp.errors import DesignError
 from tracksusp.road import RoadCase
+from tracksusp.sim import simulate
 from tracksusp.study.parameters import apply_design, check_speed
 from tracksusp.study.roads import with_road_values
 from tracksusp.vehicle import Vehicle
@@ -156,8 +157,6 @@ def steady_amplitudes(t: np.ndarray, signals: dict, period: float, settle: float
 
 
 def _time(ctx: SweepContext, vehicle, road: RoadCase, speed: float, seed: int, controller) -> dict:
-    from tracksusp.sim import simulate  # the time-domain engine (issue 4)
-
     x0, length = drive_length(vehicle, speed, ctx.duration)
     profile = road.realise(length=length, seed=seed)
     kwargs = dict(ctx.sim_options)

@@ -27,8 +27,9 @@ from scipy.optimize import brentq
 from tracksusp import road as _road
 from tracksusp.errors import DesignError, check_positive
 from tracksusp.metrics import ABSORBED_POWER_LIMIT_W
-from tracksusp.ride import spectral_ride_metrics
+from tracksusp.ride import ride_metrics, spectral_ride_metrics
 from tracksusp.road import RoadCase, drive_length
+from tracksusp.sim import simulate
 from tracksusp.study.executors import run_map
 from tracksusp.study.roads import as_sweep_road
 from tracksusp.vehicle import Vehicle
@@ -190,9 +191,6 @@ class time_domain_evaluator:  # noqa: N801 - used like a function factory
         self.sim_options = sim_options
 
     def __call__(self, vehicle, road, speed):
-        from tracksusp.ride import ride_metrics
-        from tracksusp.sim import simulate
-
         sr = as_sweep_road(road) if not isinstance(road, RoadCase) else road
         x0, length = drive_length(vehicle.x, max(speed, self.max_speed), self.duration)
         profile = sr.realise(length=length, seed=self.seed)

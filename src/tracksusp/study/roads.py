@@ -17,7 +17,14 @@ from tracksusp import road as _road
 from tracksusp.errors import DesignError, check_nonnegative, check_positive
 from tracksusp.road import RoadCase
 
-__all__ = ["SweepRoad", "as_sweep_road", "as_sweep_roads", "with_road_values", "build_profile"]
+__all__ = [
+    "SweepRoad",
+    "as_sweep_road",
+    "as_sweep_roads",
+    "named_items",
+    "with_road_values",
+    "build_profile",
+]
 
 #: The paper-like sine road used when a sweep varies sine-road parameters without a road:
 #: h = 0.1 m full height, a = 5 m wavelength (see :mod:`tracksusp.study.paper`).
@@ -70,21 +77,29 @@ def as_sweep_road(obj, name: str | None = None) -> RoadCase:
     raise DesignError("road", obj, "a SineRoad, an Iso8608Road, a class letter or a Profile")
 
 
-def as_sweep_roads(roads, vehicle=None) -> dict[str, RoadCase]:
+def named_items(roads) -> list[tuple[str | None, Any]]:
+    """``[(name or None, road), ...]`` of a roads argument: a dict name -> road, a list or
+    tuple of roads (unnamed), or one road."""
+    if isinstance(roads, dict):
+        return list(roads.items())
+    if isinstance(roads, list | tuple):
+        return [(None, r) for r in roads]
+    return [(None, roads)]
+
+
+def as_sweep_roads(roads, design=None) -> dict[str, RoadCase]:
     """Normalise the ``roads`` argument of a sweep to ``{name: RoadCase}``.
 
     Strings are class letters (named ``class_X``), names of the design file's ``[roads]``
-    (``vehicle.extras["roads"]``) or road specs of :func:`tracksusp.road.parse_road`.
+    (``design.roads`` of a :class:`~tracksusp.design.Design`; a bare Vehicle has none) or road
+    specs of :func:`tracksusp.road.parse_road`.
     """
     if roads is None:
         return {}
-    design_roads = {} if vehicle is None else (vehicle.extras.get("roads") or {})
-    if isinstance(roads, dict):
-        items = list(roads.items())
-    elif isinstance(roads, (list, tuple)):
-        items = [(None, r) for r in roads]
-    else:
-        items = [(None, roads)]
+    # duck-typed on Design: the design loader imports the study package (its [study] parser)
+    vehicle = getattr(design, "vehicle", design)
+    design_roads = dict(getattr(design, "roads", None) or {})
+    items = named_items(roads)
     out: dict[str, RoadCase] = {}
     for name, obj in items:
         if isinstance(obj, str) and obj in design_roads:

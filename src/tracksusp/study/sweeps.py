@@ -41,7 +41,7 @@ def _values(name: str, values) -> list:
 
 
 def sweep_cases(
-    vehicle: Vehicle,
+    vehicle,
     params: dict | None = None,
     *,
     speeds=None,
@@ -64,8 +64,10 @@ def sweep_cases(
     -------
     (SweepContext, list of Case)
     """
+    design = vehicle
+    vehicle = getattr(design, "vehicle", design)  # a Design (its roads by name) or a Vehicle
     if not isinstance(vehicle, Vehicle):
-        raise DesignError("vehicle", vehicle, "a tracksusp Vehicle")
+        raise DesignError("vehicle", vehicle, "a tracksusp Design or Vehicle")
     check_choice("domain", domain, DOMAINS)
     check_choice("model", model, MODELS)
     check_choice("seed_by", seed_by, SEED_BY)
@@ -86,7 +88,7 @@ def sweep_cases(
         if p.kind == "design":  # check every value now: one clear error before any work
             for v in axes[name]:
                 apply_design(vehicle, {name: v}, modifiers)
-    road_map = as_sweep_roads(roads, vehicle)
+    road_map = as_sweep_roads(roads, design)
     if road_map:
         axes["road"] = list(road_map)
     if controllers is not None:
@@ -166,7 +168,7 @@ def sweep_cases(
 
 
 def sweep(
-    vehicle: Vehicle,
+    vehicle,
     params: dict | None = None,
     *,
     speeds=None,
@@ -194,8 +196,8 @@ def sweep(
 
     Parameters
     ----------
-    vehicle : Vehicle
-        Base design.
+    vehicle : Vehicle or Design
+        Base design (a :class:`~tracksusp.design.Design` also names its ``[roads]`` cases).
     params : dict of str to sequence, optional
         Parameter name -> values, crossed in order (the last varies fastest, then roads,
         controllers and speeds). Design parameters: ``stiffness_scale``, ``stiffness`` (N/m),

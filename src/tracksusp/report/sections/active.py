@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from tracksusp.active.compare import comparison_table, pitch_acc_psd, run_comparison
-from tracksusp.active.ride_speed import active_ride_speeds
 from tracksusp.active.spec import controllers_for
 from tracksusp.plots.active import (
     plot_pitch_acc_history,
@@ -12,15 +10,16 @@ from tracksusp.plots.active import (
     plot_ride_speeds,
 )
 from tracksusp.report.blocks import ReportContext, Section
+from tracksusp.study.active_speed import active_ride_speeds
+from tracksusp.study.compare import comparison_table, pitch_acc_psd, run_comparison
 
 __all__ = ["active_section"]
 
 
 def active_section(ctx: ReportContext) -> Section:
     """Section 5: passive, skyhook, LQR, LQG and MPC on the same roads and metrics."""
-    v = ctx.vehicle
     s = Section("Active suspension")
-    ctrls = controllers_for(v)
+    ctrls = controllers_for(ctx.design)
     act = next((c.actuator for c in ctrls.values() if c.actuator is not None), None)
     if act is not None:
         s.text(
@@ -33,7 +32,7 @@ def active_section(ctx: ReportContext) -> Section:
             )
             + (
                 " (the design's [active] table)."
-                if "active" in v.extras
+                if ctx.design.actuators is not None
                 else " (tracksusp's default actuator: the design has no [active] table)."
             )
         )
@@ -44,7 +43,7 @@ def active_section(ctx: ReportContext) -> Section:
         "with noise), MPC (CasADi QP, force bound and soft stroke limits, LQR fallback)."
     )
     ctx.progress("  active: comparison runs")
-    runs = run_comparison(v, quick=ctx.quick)
+    runs = run_comparison(ctx.design, quick=ctx.quick)
     table = comparison_table(runs)
     cols = [
         "road",
@@ -106,7 +105,7 @@ def active_section(ctx: ReportContext) -> Section:
         ("E",) if ctx.quick else ("D", "E")
     )  # C is not ride-limited with LQR/MPC below 90 km/h
     rs = active_ride_speeds(
-        v,
+        ctx.design,
         road_classes=classes,
         duration=12.0 if ctx.quick else 15.0,
         settle=3.0,

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import pandas as pd
 
-from tracksusp.sim import characteristics
 from tracksusp.paper.study import PAPER_CASE
 from tracksusp.report.blocks import ReportContext, Section
 from tracksusp.report.limits import DRIVER_ACC_LIMIT, PITCH_LIMIT_DEG
+from tracksusp.sim import characteristics
 from tracksusp.sim.runners import RIGID_STEP, UNSPRUNG_STEP
 
 __all__ = ["assumptions_section"]
@@ -15,9 +15,8 @@ __all__ = ["assumptions_section"]
 
 def assumptions_section(ctx: ReportContext) -> Section:
     """Section 6: every value that is an assumption rather than a sourced number."""
-    v = ctx.vehicle
     s = Section("Assumptions")
-    a = v.extras.get("assumptions", {})
+    a = ctx.design.assumptions
     if a:
         s.table(
             "assumptions",

@@ -103,7 +103,7 @@ def frequency_section(ctx: ReportContext) -> Section:
     )
     # the design's own sine road cases
     cases = {}
-    for name, case in v.extras.get("roads", {}).items():
+    for name, case in ctx.design.roads.items():
         road = case.road
         if isinstance(road, SineRoad):
             b = fr.critical_speed_bands(

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from tracksusp.modal import modes
+from tracksusp.linear.modes import modes
 from tracksusp.paper import analytic
 from tracksusp.paper import figures as pf
 from tracksusp.paper.study import paper_figure

@@ -29,7 +29,7 @@ def ride_section(ctx: ReportContext) -> Section:
     v = ctx.vehicle
     s = Section("Ride quality")
     rows = []
-    for name, case in v.extras.get("roads", {}).items():
+    for name, case in ctx.design.roads.items():
         for speed in case.speeds or (10.0,):
             dur = _case_duration(case, speed, ctx.quick)
             ctx.progress(f"  ride: {name} at {3.6 * speed:.0f} km/h ({dur:.0f} s, nonlinear)")

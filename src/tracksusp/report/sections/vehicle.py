@@ -15,11 +15,11 @@ def vehicle_section(ctx: ReportContext) -> Section:
     v = ctx.vehicle
     s = Section("The vehicle")
     s.text(
-        f"{v.extras.get('description', v.name)}. Per-station values are per station per side; "
+        f"{ctx.design.description or v.name}. Per-station values are per station per side; "
         "positions from the CG, positive ahead. SI units."
     )
-    sources = v.extras.get("sources", {})
-    assumed = v.extras.get("assumptions", {})
+    sources = ctx.design.sources
+    assumed = ctx.design.assumptions
 
     def source(key: str) -> str:
         if key in assumed:

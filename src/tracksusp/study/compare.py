@@ -30,16 +30,20 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 from scipy import signal as _signal
 
-from tracksusp.active.base import Controller, Passive
 from tracksusp.active.spec import controllers_for, default_wheels
+from tracksusp.controller import Controller, Passive
+from tracksusp.design import Design, as_design
 from tracksusp.errors import DesignError, NumericalError, check_positive
-from tracksusp.road import RoadCase
+from tracksusp.linear.bands import resonance_speeds
+from tracksusp.ride import ride_metrics
+from tracksusp.road import HalfRound, Iso8608Road, Profile, RoadCase, SineRoad, TwoTrackRoad
+from tracksusp.sim import simulate
+from tracksusp.study.roads import named_items
 from tracksusp.vehicle import Vehicle
 
 __all__ = [
@@ -102,16 +106,16 @@ class ComparisonRun:
 
 def pitch_resonance_speed(vehicle: Vehicle, wavelength: float, wheels: str = "rigid") -> float:
     """Speed (m/s) at which a sine road of ``wavelength`` (m) excites the pitch mode."""
-    from tracksusp.bands import resonance_speeds
-
     for r in resonance_speeds(vehicle, wavelength, model=wheels):
         if r.mode == "pitch":
             return float(r.speed)
     raise NumericalError("no pitch mode found")
 
 
-def default_cases(vehicle: Vehicle, wheels: str = "rigid") -> list[RoadCase]:
+def default_cases(design: Design | Vehicle, wheels: str = "rigid") -> list[RoadCase]:
     """The comparison's default roads (see the module docstring).
+
+    ``design`` is a :class:`~tracksusp.design.Design` (its roads are used) or a bare Vehicle.
 
     Uses the design's ``[roads]`` cases: its first sine road (at the pitch resonance speed),
     its ISO 8608 class C and D roads (at their speeds, the first two), its first obstacle
@@ -119,9 +123,8 @@ def default_cases(vehicle: Vehicle, wheels: str = "rigid") -> list[RoadCase]:
     class C at 20 and 40 km/h; class D at 15 and 30 km/h; a half-round of radius 0.15 m at
     10 km/h.
     """
-    from tracksusp.road import HalfRound, Iso8608Road, SineRoad
-
-    cases = dict(vehicle.extras.get("roads") or {}) if vehicle.extras else {}
+    design = as_design(design)
+    vehicle, cases = design.vehicle, design.roads
     sine = obstacle = None
     by_class: dict[str, object] = {}
     for case in cases.values():
@@ -155,22 +158,15 @@ def default_cases(vehicle: Vehicle, wheels: str = "rigid") -> list[RoadCase]:
     return out
 
 
-def _as_cases(roads, speeds, vehicle, wheels) -> list[RoadCase]:
+def _as_cases(roads, speeds, design: Design, wheels) -> list[RoadCase]:
     if roads is None:
-        cases = default_cases(vehicle, wheels)
+        cases = default_cases(design, wheels)
         if speeds is not None:
             sp = _speeds(speeds)
             cases = [dataclasses.replace(c, speeds=sp) for c in cases]
         return cases
-    from tracksusp.road import Profile, TwoTrackRoad
-
-    if isinstance(roads, dict):
-        items = list(roads.items())
-    elif isinstance(roads, (list, tuple)):
-        items = [(None, r) for r in roads]
-    else:
-        items = [(None, roads)]
-    design_cases = dict(vehicle.extras.get("roads") or {}) if vehicle.extras else {}
+    items = named_items(roads)
+    design_cases = design.roads
     out = []
     for j, (name, r) in enumerate(items):
         if isinstance(r, RoadCase) and speeds is None and name is None:
@@ -216,13 +212,11 @@ def run_comparison(
     progress=None,
 ) -> list[ComparisonRun]:
     """Simulate every road × speed × controller (see :func:`compare`); returns the runs."""
-    from tracksusp.ride import ride_metrics
-    from tracksusp.sim import simulate
-
-    vehicle = _vehicle(design_or_vehicle)
+    design = as_design(design_or_vehicle)
+    vehicle = design.vehicle
     wheels = wheels or default_wheels(vehicle)
-    ctrls = _controllers(vehicle, controllers)
-    cases = _as_cases(roads, speeds, vehicle, wheels)
+    ctrls = _controllers(design, controllers)
+    cases = _as_cases(roads, speeds, design, wheels)
     runs = []
     for case in cases:
         for v in case.speeds:
@@ -262,23 +256,10 @@ def _saturated_fraction(traj, controller) -> float:
     return float(np.mean(np.any(u >= act.force_limit * (1 - 1e-6), axis=0)))
 
 
-def _vehicle(design_or_vehicle) -> Vehicle:
-    if design_or_vehicle is None:
-        from tracksusp.design import m113
-
-        return m113()
-    if isinstance(design_or_vehicle, Vehicle):
-        return design_or_vehicle
-    if isinstance(design_or_vehicle, str | Path):
-        from tracksusp.design import load_design
-
-        return load_design(design_or_vehicle)
-    raise DesignError("design_or_vehicle", design_or_vehicle, "a Vehicle or a design file/name")
-
-
-def _controllers(vehicle: Vehicle, controllers) -> dict[str, Controller]:
+def _controllers(design: Design, controllers) -> dict[str, Controller]:
+    """The controllers asked for, by name (built from ``design``), ``passive`` first."""
     if controllers is None:
-        out = controllers_for(vehicle)
+        out = controllers_for(design)
     elif isinstance(controllers, dict):
         out = {}
         for k, c in controllers.items():
@@ -290,7 +271,7 @@ def _controllers(vehicle: Vehicle, controllers) -> dict[str, Controller]:
     else:
         items = [controllers] if isinstance(controllers, str | Controller) else list(controllers)
         names = [c for c in items if isinstance(c, str)]
-        built = controllers_for(vehicle, names) if names else {}
+        built = controllers_for(design, names) if names else {}
         out = {}
         for c in items:
             if isinstance(c, str):
@@ -364,8 +345,9 @@ def compare(
 
     Parameters
     ----------
-    design_or_vehicle : Vehicle, str or path, optional
-        The design (default the bundled M113). Its ``[active]`` and ``[controllers]``
+    design_or_vehicle : Design, Vehicle, str or path, optional
+        The design (default the bundled M113; a bare Vehicle has no roads and the default
+        controllers). Its ``[active]`` and ``[controllers]``
         sections define the actuators and controllers (defaults:
         :func:`~tracksusp.active.spec.default_actuator`,
         :func:`~tracksusp.active.spec.default_controller_specs`).

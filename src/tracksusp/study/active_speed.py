@@ -15,10 +15,13 @@ import math
 
 import pandas as pd
 
-from tracksusp.active.base import Passive
-from tracksusp.active.compare import _controllers, _vehicle
 from tracksusp.active.spec import default_wheels
+from tracksusp.controller import Passive
+from tracksusp.design import as_design
 from tracksusp.errors import DesignError, check_positive
+from tracksusp.study.compare import _controllers
+from tracksusp.study.executors import run_map
+from tracksusp.study.ride_speed import Criterion, ride_limited_speed, time_domain_evaluator
 
 __all__ = ["active_ride_speeds", "RIDE_SPEED_COLUMNS"]
 
@@ -56,7 +59,7 @@ def active_ride_speeds(
 
     Parameters
     ----------
-    design_or_vehicle : Vehicle, str or path, optional
+    design_or_vehicle : Design, Vehicle, str or path, optional
         Default the bundled M113 (its ``[active]``/``[controllers]``, else the defaults).
     road_classes : iterable of str
         ISO 8608 classes (``"A"``..``"H"``).
@@ -91,12 +94,10 @@ def active_ride_speeds(
         (``found``/``not_reached``/``exceeded``) and ``speed_gain`` (speed over the passive
         vehicle's on the same class; ``inf`` when the active vehicle never reaches the limit).
     """
-    from tracksusp.study.executors import run_map
-    from tracksusp.study.ride_speed import Criterion
-
-    vehicle = _vehicle(design_or_vehicle)
+    design = as_design(design_or_vehicle)
+    vehicle = design.vehicle
     limit = check_positive("limit", limit, "W")
-    _controllers(vehicle, controllers)  # validate the names here, not in a worker
+    _controllers(design, controllers)  # validate the names here, not in a worker
     classes = [str(c).upper() for c in road_classes]
     for c in classes:
         if c not in tuple("ABCDEFGH"):
@@ -113,7 +114,7 @@ def active_ride_speeds(
         seed=seed,
         dt=dt,
     )
-    jobs = [(vehicle, cls, controllers, opts) for cls in classes]
+    jobs = [(design, cls, controllers, opts) for cls in classes]
     done = dict(run_map(_class_rows, jobs, executor=executor, workers=workers, chunksize=1))
     rows = [row for k in range(len(jobs)) for row in done[k]]
     return pd.DataFrame(rows, columns=list(RIDE_SPEED_COLUMNS))
@@ -121,13 +122,12 @@ def active_ride_speeds(
 
 def _class_rows(job) -> list[dict]:
     """Rows of :func:`active_ride_speeds` for one road class (a picklable work item)."""
-    from tracksusp.study.ride_speed import ride_limited_speed, time_domain_evaluator
-
-    vehicle, cls, controllers, o = job
+    design, cls, controllers, o = job
+    vehicle = design.vehicle
     crit = o["criterion"]
     rows = []
     passive_speed = math.nan
-    for name, c in _controllers(vehicle, controllers).items():
+    for name, c in _controllers(design, controllers).items():
         ctrl = None if isinstance(c, Passive) else c
         ev = time_domain_evaluator(
             ctrl,
