@@ -253,6 +253,10 @@ def test_design_sections_are_typed_fields():
     # a Design made in code has nothing to write
     with pytest.raises(tracksusp.DesignError, match="design.document"):
         Design(plain.vehicle).to_toml()
+    # a design changed after reading is not written from its stale tables
+    soft = plain.replace(vehicle=scale_stiffness(plain.vehicle, 0.5))
+    with pytest.raises(tracksusp.DesignError, match="changed after reading"):
+        soft.to_toml()
 
 
 def test_toml_writer_round_trips_awkward_values():

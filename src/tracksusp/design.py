@@ -123,6 +123,8 @@ class Design:
         The file it was read from (``"<string>"`` for text, ``""`` for a design made in code).
     document : dict
         The TOML document as read (what :meth:`to_toml` writes); not part of equality.
+    folder : str
+        The folder relative paths in the document (measured roads) are resolved against.
     """
 
     vehicle: Vehicle
@@ -136,6 +138,7 @@ class Design:
     running_gear: tuple | None = None
     source: str = field(default="", compare=False)
     document: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
+    folder: str = field(default="", compare=False, repr=False)
 
     @property
     def name(self) -> str:
@@ -151,16 +154,26 @@ class Design:
 
         Written from :attr:`document`, the tables the design was read from (a design file is
         the authoritative form: ``[vehicle.arm]`` or ``[vehicle.dampers]`` describe a vehicle more
-        compactly than its stations). Standard library only.
+        compactly than its stations). Standard library only. The text is read back before it
+        is returned, so a design changed after reading (``design.replace(vehicle=...)``), which
+        its tables no longer describe, is refused rather than written wrong.
 
         Raises
         ------
         DesignError
-            For a design not read from TOML (no document to write).
+            For a design not read from TOML (no document to write), or changed since.
         """
         if not self.document:
             raise DesignError("design.document", None, "a design read from TOML (load_design)")
-        return dumps_toml(self.document)
+        text = dumps_toml(self.document)
+        if loads_design(text, self.source, Path(self.folder or ".")) != self:
+            raise DesignError(
+                "design",
+                self.name,
+                "a design its TOML tables describe (it was changed after reading: "
+                "change design.document, or write a new design file)",
+            )
+        return text
 
 
 # ---------------------------------------------------------------------------------------------
@@ -662,6 +675,7 @@ def _from_document(doc: dict, base_dir: Path, source: str) -> Design:
         running_gear=None if running_gear is None else tuple(running_gear),
         source=source,
         document=doc,
+        folder=str(base_dir),
     )
 
 
