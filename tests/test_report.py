@@ -10,6 +10,7 @@ import pytest
 
 from tracksusp import analytic
 from tracksusp.cli import main
+from tracksusp.design import m113_design
 from tracksusp.frequency import critical_speed_bands, resonance_speeds
 from tracksusp.linear.modes import modes
 from tracksusp.report import build_report
@@ -22,7 +23,7 @@ QUICK_SECTIONS = ["vehicle", "paper", "frequency", "assumptions"]
 @pytest.fixture(scope="module")
 def quick_report(tmp_path_factory, vehicle):
     out = tmp_path_factory.mktemp("report") / "m113"
-    metrics = build_report(vehicle, out, quick=True, progress=None, sections=QUICK_SECTIONS)
+    metrics = build_report(m113_design(), out, quick=True, progress=None, sections=QUICK_SECTIONS)
     return out, metrics
 
 
@@ -68,6 +69,15 @@ def test_metrics_json_equals_the_api(quick_report, vehicle):
         want = [3.6 * e for band in b.forbidden for e in band]
         assert [e for band in got for e in band] == pytest.approx(want, abs=1e-9)
     assert m["vehicle"]["stations_x"] == list(vehicle.x)
+    # the design's sine road case (a Design field, not part of the vehicle) reaches the report
+    sine = m113_design().roads["sine_8m"].road
+    assert set(f["road_cases"]) == {"sine_8m"}
+    b = critical_speed_bands(
+        vehicle, sine.wavelength, sine.h, math.radians(PITCH_LIMIT_DEG), "pitch", max_speed=70 / 3.6
+    )
+    want = [3.6 * e for band in b.forbidden for e in band]
+    got = [e for band in f["road_cases"]["sine_8m"]["forbidden_kmh"] for e in band]
+    assert got == pytest.approx(want, abs=1e-9)
 
 
 def test_rebuilding_gives_byte_identical_figures(quick_report, vehicle, tmp_path):
@@ -75,7 +85,7 @@ def test_rebuilding_gives_byte_identical_figures(quick_report, vehicle, tmp_path
     fixed SVG hash salt, no dates in SVG or PNG."""
     first, _ = quick_report
     again = tmp_path / "m113"
-    build_report(vehicle, again, quick=True, progress=None, sections=QUICK_SECTIONS)
+    build_report(m113_design(), again, quick=True, progress=None, sections=QUICK_SECTIONS)
     names = sorted(p.name for p in (first / "figures").iterdir())
     assert any(n.endswith(".svg") for n in names) and any(n.endswith(".png") for n in names)
     assert names == sorted(p.name for p in (again / "figures").iterdir())

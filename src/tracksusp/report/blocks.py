@@ -14,7 +14,7 @@ from typing import Any
 import pandas as pd
 from matplotlib.figure import Figure
 
-from tracksusp.design import Design
+from tracksusp.design import Design, as_design
 from tracksusp.vehicle import Vehicle
 
 __all__ = ["Text", "Table", "FigureBlock", "Section", "ReportContext"]
@@ -75,7 +75,7 @@ class ReportContext:
     Attributes
     ----------
     design : Design
-        The design (its vehicle is :attr:`vehicle`).
+        The design (its vehicle is :attr:`vehicle`); a bare Vehicle is wrapped in a Design.
     quick : bool
         Coarser grids and shorter simulations.
     metrics : dict
@@ -88,6 +88,9 @@ class ReportContext:
     quick: bool = False
     metrics: dict[str, Any] = field(default_factory=dict)
     progress: Callable[[str], None] = lambda msg: None
+
+    def __post_init__(self) -> None:
+        self.design = as_design(self.design)
 
     @property
     def vehicle(self) -> Vehicle:
