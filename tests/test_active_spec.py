@@ -15,6 +15,8 @@ from tracksusp.active.spec import controllers_for, default_actuator
 from tracksusp.controller import ActuatorSpec
 from tracksusp.design import design_path, load_design, loads_design
 from tracksusp.errors import DesignError
+from tracksusp.road import SineRoad
+from tracksusp.study.compare import run_comparison
 
 
 @pytest.fixture(scope="module")
@@ -82,12 +84,9 @@ def test_bryson_defaults_follow_the_vehicle(vehicle):
 
 
 @pytest.fixture(scope="module")
-def short_table(vehicle):
-    from tracksusp.road import SineRoad
-    from tracksusp.study.compare import compare
-
+def short_runs():
     v = load_design("m113_active")
-    return compare(
+    return run_comparison(
         v,
         roads={"sine": SineRoad(0.1, 8.0)},
         speeds=[8.0],
@@ -97,6 +96,26 @@ def short_table(vehicle):
         duration=6.0,
         settle=3.0,
     )
+
+
+@pytest.fixture(scope="module")
+def short_table(short_runs):
+    return short_runs.table()
+
+
+def test_comparison_plot_draws_the_reductions(short_runs):
+    """``runs.plot()`` draws, per active controller, 100·(1 − pitch acc. / passive), the
+    reduction recomputed here from the runs' own metrics."""
+    passive = next(r for r in short_runs if r.controller == "passive").metrics["pitch_acc_rms"]
+    want = {
+        r.controller: 100.0 * (1.0 - r.metrics["pitch_acc_rms"] / passive)
+        for r in short_runs
+        if r.controller != "passive"
+    }
+    ax = short_runs.plot().axes[0]
+    got = {c.get_label(): c.patches[0].get_height() for c in ax.containers}
+    assert got == pytest.approx(want, rel=1e-12)
+    assert 0 < want["lqr"] < 100  # the LQR reduces the pitch acceleration, not to zero
 
 
 def test_compare_table_shape_and_physics(short_table):

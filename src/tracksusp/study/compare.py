@@ -40,6 +40,7 @@ from tracksusp.controller import Controller, Passive
 from tracksusp.design import Design, as_design
 from tracksusp.errors import DesignError, NumericalError, check_positive
 from tracksusp.linear.bands import resonance_speeds
+from tracksusp.plots.active import plot_reductions
 from tracksusp.ride import ride_metrics
 from tracksusp.road import HalfRound, Iso8608Road, Profile, RoadCase, SineRoad, TwoTrackRoad
 from tracksusp.sim import simulate
@@ -50,6 +51,7 @@ __all__ = [
     "COLUMNS",
     "RoadSpec",
     "ComparisonRun",
+    "Comparison",
     "default_cases",
     "run_comparison",
     "comparison_table",
@@ -102,6 +104,20 @@ class ComparisonRun:
     signals: dict = field(repr=False)
     stats: dict = field(default_factory=dict, repr=False)
     settle: float = 0.0
+
+
+class Comparison(list):
+    """The runs of :func:`run_comparison` (a list of :class:`ComparisonRun`), with their table
+    and figure in python-control's manner (``result.plot()``)."""
+
+    def table(self) -> pd.DataFrame:
+        """The comparison table (:func:`comparison_table`, columns :data:`COLUMNS`)."""
+        return comparison_table(self)
+
+    def plot(self, metric: str = "pitch_acc_reduction"):
+        """Bar chart of ``metric`` (a reduction against passive) per road, speed and controller
+        (:func:`tracksusp.plots.active.plot_reductions`); returns the matplotlib Figure."""
+        return plot_reductions(self.table(), metric)
 
 
 def pitch_resonance_speed(vehicle: Vehicle, wavelength: float, wheels: str = "rigid") -> float:
@@ -210,14 +226,20 @@ def run_comparison(
     quick: bool = False,
     dt: float = 2.0e-3,
     progress=None,
-) -> list[ComparisonRun]:
-    """Simulate every road × speed × controller (see :func:`compare`); returns the runs."""
+) -> Comparison:
+    """Simulate every road × speed × controller (see :func:`compare`).
+
+    Returns
+    -------
+    Comparison
+        The runs in order (road, speed, controller), a list with ``.table()`` and ``.plot()``.
+    """
     design = as_design(design_or_vehicle)
     vehicle = design.vehicle
     wheels = wheels or default_wheels(vehicle)
     ctrls = _controllers(design, controllers)
     cases = _as_cases(roads, speeds, design, wheels)
-    runs = []
+    runs = Comparison()
     for case in cases:
         for v in case.speeds:
             if duration is not None:
