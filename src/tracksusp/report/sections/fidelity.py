@@ -1,0 +1,73 @@
+"""Section of the report: the model ladder (what each modelled element changes), with the
+6 W ride-limited speed of every rung beside the linear frequency-domain route."""
+
+from __future__ import annotations
+
+import math
+
+import pandas as pd
+
+from tracksusp.report.blocks import ReportContext, Section
+from tracksusp.study.fidelity import available_rungs, fidelity_ladder
+
+__all__ = ["fidelity_section"]
+
+
+def _pct(x) -> str:
+    return "" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:+.1f} %"
+
+
+def fidelity_section(ctx: ReportContext) -> Section:
+    """The model ladder on the sine road, class D and the obstacle, and the 6 W speed."""
+    v = ctx.vehicle
+    s = Section("Model fidelity: what each element changes")
+    rungs = available_rungs(v)
+    s.text(
+        "The same vehicle on the same roads, one modelled element added per row: "
+        + "; ".join(f"**{r.name}**: {r.adds}" for r in rungs)
+        + ". Each row's change is against the row above it. The linear model is what the "
+        "frequency-domain charts of this report use; the ride-limited speed below is found "
+        "with the one definition of a limiting speed (the lowest speed at which the metric "
+        "reaches its limit) on each model. Where the routes differ, the reason is the element "
+        "the row adds: lift-off and stops cut the response of the linear model at resonance; "
+        "unsprung wheels add the wheel-hop band; the envelope and the track filter the short "
+        "wavelengths."
+    )
+    ctx.progress("  fidelity: the model ladder (5 models x 3 roads, 6 W searches)")
+    table = fidelity_ladder(ctx.design, quick=ctx.quick, ride_speed=True)
+    ctx.metrics["fidelity"] = table.to_dict("records")
+    runs = table[table["road"].str.startswith("6 W") == False]  # noqa: E712
+    shown = pd.DataFrame(
+        {
+            "road": runs["road"],
+            "model": runs["model"],
+            "pitch r.m.s. (deg)": runs["pitch_rms_deg"].map(lambda x: f"{x:.3f}"),
+            "change": runs["d_pitch_pct"].map(_pct),
+            "driver acc. r.m.s. (m/s²)": runs["acc_driver_rms"].map(lambda x: f"{x:.3f}"),
+            "change ": runs["d_acc_pct"].map(_pct),
+            "absorbed power (W)": runs["absorbed_power_w"].map(lambda x: f"{x:.3g}"),
+            "change  ": runs["d_power_pct"].map(_pct),
+            "lift-off (%)": runs["liftoff_fraction"].map(lambda x: f"{100 * x:.1f}"),
+        }
+    )
+    s.table("fidelity_ladder", shown, "Ride metrics on each rung of the model ladder")
+    speeds = table[table["road"].str.startswith("6 W")]
+    if len(speeds):
+        sp = pd.DataFrame(
+            {
+                "model": speeds["model"],
+                "route": speeds["adds"],
+                "6 W speed (km/h)": [
+                    f"{x:.1f}" if not math.isnan(x) else (f"> {r.split('-')[1]}" if st == "not_reached" else f"< {r.split('-')[0]}")
+                    for x, st, r in zip(speeds["speed_kmh"], speeds["status"], speeds["range_kmh"], strict=True)
+                ],
+                "searched (km/h)": speeds["range_kmh"],
+            }
+        )  # fmt: skip
+        s.table(
+            "fidelity_ride_speed",
+            sp,
+            f"6 W ride-limited speed on {speeds['road'].iloc[0].split(', ')[1]} for each model "
+            "(one definition; the model named beside each number)",
+        )
+    return s

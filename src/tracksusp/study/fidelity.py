@@ -1,0 +1,221 @@
+"""The model ladder: what each modelled element of a tracked vehicle changes in its ride.
+
+One vehicle, a few roads, and a ladder of models, each adding one element to the one before:
+
+1. ``linear rigid`` -- the paper's model solved exactly: linear springs, average dampers,
+   rigid road wheels following the road point by point;
+2. ``nonlinear rigid`` -- the spring and damper characteristics (compression ≠ rebound,
+   tables), bump and rebound stops, and a lifted wheel that hangs (the light-wheel limit);
+3. ``nonlinear unsprung`` -- road-wheel masses on the contact stiffness and damping of the
+   rubber tyre and track pad;
+4. ``+ envelope`` -- the wheels roll on the road's wheel envelope (radius ``wheel_radius``);
+5. ``+ track`` -- the belt's static tension at the end stations and shoe bridging.
+
+:func:`fidelity_ladder` drives every rung over every road and tabulates pitch r.m.s., the
+driver's vertical acceleration r.m.s. and absorbed power, and, with ``ride_speed=True``, the
+6 W ride-limited speed on a random road found by :func:`tracksusp.study.limits.first_crossing`
+on each rung (the time route) beside the linear frequency-domain route. The change each rung
+makes is the difference to the row above it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from tracksusp.design import as_design
+from tracksusp.errors import DesignError
+from tracksusp.linear.phasor import road_phasors
+from tracksusp.ride import ride_metrics
+from tracksusp.road import HalfRound, Iso8608Road, RoadCase, SineRoad
+from tracksusp.sim import simulate
+from tracksusp.study.ride_speed import ride_limited_speed, time_domain_evaluator
+
+__all__ = ["Rung", "RUNGS", "fidelity_ladder", "available_rungs", "default_fidelity_roads"]
+
+
+@dataclass(frozen=True)
+class Rung:
+    """One model of the ladder.
+
+    Attributes
+    ----------
+    name : str
+    adds : str
+        What this rung adds to the one before (for tables).
+    options : dict
+        Keyword arguments of :func:`tracksusp.simulate`.
+    """
+
+    name: str
+    adds: str
+    options: dict
+
+
+RUNGS: tuple[Rung, ...] = (
+    Rung("linear rigid", "the paper's model, exact (linear springs, average dampers)",
+         {"model": "linear", "wheels": "rigid"}),
+    Rung("nonlinear rigid", "characteristics, stops, hanging wheels at lift-off",
+         {"model": "nonlinear", "wheels": "rigid"}),
+    Rung("nonlinear unsprung", "road-wheel masses on contact stiffness and damping",
+         {"model": "nonlinear", "wheels": "unsprung"}),
+    Rung("+ envelope", "wheels on the road's wheel envelope",
+         {"model": "nonlinear", "wheels": "unsprung", "envelope": True}),
+    Rung("+ track", "belt tension at the end stations, shoe bridging",
+         {"model": "nonlinear", "wheels": "unsprung", "envelope": True, "track": True}),
+)  # fmt: skip
+
+
+def available_rungs(vehicle) -> tuple[Rung, ...]:
+    """The rungs ``vehicle`` has data for (unsprung: wheel masses and contact stiffness;
+    envelope: a wheel radius; track: a track)."""
+    out = []
+    unsprung = all(s.unsprung_mass > 0 and s.contact_stiffness > 0 for s in vehicle.stations)
+    for r in RUNGS:
+        o = r.options
+        if o.get("wheels") == "unsprung" and not unsprung:
+            break
+        if o.get("envelope") and vehicle.wheel_radius <= 0:
+            break
+        if o.get("track") and vehicle.track is None:
+            break
+        out.append(r)
+    return tuple(out)
+
+
+def _pitch_resonance_speed(vehicle, wavelength: float) -> float:
+    speeds = np.linspace(1.0, 40.0, 1561)
+    H = road_phasors(vehicle, ["pitch"], speeds, wavelength)["pitch"]
+    return float(speeds[np.nanargmax(np.abs(H))])
+
+
+def default_fidelity_roads(design) -> list[tuple[str, object, float, float, float]]:
+    """``(label, road, speed m/s, duration s, settle s)`` of the ladder's three roads: the
+    design's sine road at its linear pitch resonance, ISO 8608 class D at 30 km/h, and the
+    design's obstacle (else a 0.15 m half-round) at 20 km/h -- as a bare obstacle, so that
+    the envelope rung, not the road, makes the wheel-centre path."""
+    design = as_design(design)
+    v = design.vehicle
+    sine = next((c.road for c in design.roads.values() if isinstance(c.road, SineRoad)), None)
+    sine = sine or SineRoad(0.1, 8.0)
+    d_road = next(
+        (c.road for c in design.roads.values()
+         if isinstance(c.road, Iso8608Road) and c.road.road_class == "D"),
+        Iso8608Road("D", 1500.0, seed=2),
+    )  # fmt: skip
+    bump = next(
+        (c.road for c in design.roads.values() if isinstance(c.road, HalfRound)),
+        HalfRound(0.15, 10.0),
+    )
+    bump = dataclasses.replace(bump, wheel_radius=0.0)
+    v_res = _pitch_resonance_speed(v, sine.wavelength)
+    h = sine.height
+    return [
+        (f"sine h = {h:g} m, a = {sine.wavelength:g} m at {3.6 * v_res:.1f} km/h (pitch resonance)",
+         sine, v_res, 16.0, 6.0),
+        ("ISO 8608 class D at 30 km/h", d_road, 30 / 3.6, 40.0, 2.0),
+        (f"half-round r = {bump.radius:g} m at 20 km/h", bump, 20 / 3.6,
+         math.ceil((bump.position + 2 * bump.radius + 12.0) / (20 / 3.6)), 0.0),
+    ]  # fmt: skip
+
+
+def fidelity_ladder(
+    design,
+    roads=None,
+    *,
+    rungs=None,
+    ride_speed: bool = True,
+    ride_class: str = "D",
+    speed_range: tuple[float, float] = (1.0, 30.0),
+    xtol: float = 0.25 / 3.6,
+    drive: float = 20.0,
+    quick: bool = False,
+) -> pd.DataFrame:
+    """Every rung of the ladder over every road: the ride metrics and what each rung changes.
+
+    Parameters
+    ----------
+    design : Design or Vehicle
+    roads : list of (label, road, speed, duration, settle), optional
+        Default :func:`default_fidelity_roads`.
+    rungs : sequence of Rung, optional
+        Default every rung the vehicle has data for (:func:`available_rungs`).
+    ride_speed : bool
+        Add the 6 W ride-limited speed on ISO 8608 ``ride_class`` for each rung (time route,
+        ``drive`` s drives over one road realisation) and the linear frequency-domain route.
+    speed_range, xtol
+        Search range and tolerance of the ride-limited speed (m/s).
+    quick : bool
+        Shorter drives (for tests and quick reports).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per road × rung: ``road``, ``model``, ``adds``, ``pitch_rms_deg``,
+        ``acc_driver_rms``, ``absorbed_power_w``, ``liftoff_fraction``, and the relative change
+        of each metric against the rung above (``d_pitch_pct``, ``d_acc_pct``, ``d_power_pct``);
+        with ``ride_speed`` an extra road ``"6 W speed, class D"`` with ``speed_kmh``,
+        ``status`` and ``route`` per rung (speed None when not found, with the range).
+    """
+    design = as_design(design)
+    v = design.vehicle
+    rungs = tuple(rungs) if rungs is not None else available_rungs(v)
+    if not rungs:
+        raise DesignError("rungs", rungs, "at least one rung of the model ladder")
+    roads = roads if roads is not None else default_fidelity_roads(design)
+    driver = f"acc_{v.driver.name}"
+    rows = []
+    for label, road, speed, duration, settle in roads:
+        if quick:
+            duration, settle = max(6.0, 0.4 * duration), min(settle, 2.0)
+        prev = None
+        for rung in rungs:
+            traj = simulate(v, road, speed, duration, dt=2e-3, **rung.options)
+            m = ride_metrics(traj, v, settle=settle)
+            row = {
+                "road": label,
+                "model": rung.name,
+                "adds": rung.adds,
+                "pitch_rms_deg": math.degrees(m["pitch_rms"]),
+                "acc_driver_rms": m.get(f"{driver}_rms", math.nan),
+                "absorbed_power_w": m.get(f"absorbed_power_{v.driver.name}", math.nan),
+                "liftoff_fraction": m.get("liftoff_fraction", 0.0),
+            }
+            for key, col in (("pitch_rms_deg", "d_pitch_pct"), ("acc_driver_rms", "d_acc_pct"),
+                             ("absorbed_power_w", "d_power_pct")):  # fmt: skip
+                row[col] = math.nan if prev is None else 100.0 * (row[key] / prev[key] - 1.0)
+            rows.append(row)
+            prev = row
+    if ride_speed:
+        case = RoadCase.iso8608(f"class_{ride_class.lower()}", ride_class)
+        lin = ride_limited_speed(v, case, speed_range=speed_range, xtol=xtol)
+        rows.append(_speed_row(ride_class, "linear rigid", "frequency route (PSD, linear)", lin))
+        for rung in rungs:
+            ev = time_domain_evaluator(
+                None, duration=(0.5 if quick else 1.0) * drive, settle=2.0, seed=2,
+                max_speed=speed_range[1], dt=2e-3, **rung.options,
+            )  # fmt: skip
+            res = ride_limited_speed(
+                v, case, speed_range=speed_range, xtol=xtol, evaluate=ev, n_grid=8 if quick else 12
+            )
+            rows.append(_speed_row(ride_class, rung.name, "time route (simulation)", res))
+    return pd.DataFrame(rows)
+
+
+def _speed_row(ride_class, model, route, res) -> dict:
+    speed = getattr(res, "speed", None)
+    status = getattr(res, "status", "found")
+    found = speed is not None and status == "found" and math.isfinite(speed)
+    lo, hi = getattr(res, "speed_range", (math.nan, math.nan))
+    return {
+        "road": f"6 W speed, ISO 8608 class {ride_class}",
+        "model": model,
+        "adds": route,
+        "speed_kmh": 3.6 * speed if found else math.nan,
+        "status": status,
+        "range_kmh": f"{3.6 * lo:g}-{3.6 * hi:g}",
+    }
