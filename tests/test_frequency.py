@@ -56,7 +56,7 @@ def _simulate(vehicle, speed, wavelength, dofs, wheels, tracks, T, dt=2e-4):
     )
     arg = w * t[None, :] + k * xc[:, None]
     W = tau[:, None] * np.sin(arg)
-    U = np.vstack([W, tau[:, None] * w * np.cos(arg)]) if wheels == "rigid" else W
+    U = np.vstack([W, tau[:, None] * w * np.cos(arg)])  # w, wdot (both wheel models)
     res = control.forced_response(sys, t, U)
     return sys, t, res.outputs, w
 

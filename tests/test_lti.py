@@ -25,7 +25,10 @@ def test_default_model_signals(vehicle):
     roll = hull_model(vehicle, dofs=DOFS[1], wheels="unsprung", actuators=[1, 5])
     assert "psi" in roll.state_labels and "yL[3]" in roll.state_labels
     assert roll.input_labels[-4:] == ["uL[1]", "uL[5]", "uR[1]", "uR[5]"]
-    assert not any(n.startswith("wdot") for n in roll.input_labels)
+    # unsprung wheels take the road velocity too (it drives the contact damping)
+    assert roll.input_labels[:20] == [f"w{s}[{i}]" for s in "LR" for i in range(1, 6)] + [
+        f"wdot{s}[{i}]" for s in "LR" for i in range(1, 6)
+    ]
 
 
 @pytest.mark.parametrize("dofs", DOFS)
@@ -171,7 +174,7 @@ def test_actuator_force_acts_between_hull_and_wheel(vehicle):
     n = vehicle.n_stations
     u = np.zeros(n)
     u[0] = 1000.0
-    resp = sys.dcgain()[:, n : 2 * n] @ u
+    resp = sys.dcgain()[:, 2 * n : 3 * n] @ u  # inputs w, wdot, u
     C = vehicle.stiffness
     kt = np.array([s.contact_stiffness for s in vehicle.stations])
     x = vehicle.x

@@ -29,7 +29,7 @@ from tracksusp.sim.characteristics import (
     monotone_table,
     stop_force,
 )
-from tracksusp.sim.plant import build_plant
+from tracksusp.sim.plant import HANG_TAU, build_plant
 from tracksusp.vehicle import GRAVITY, Damper, with_damper
 
 DOFS = [("bounce", "pitch"), ("bounce", "pitch", "roll")]
@@ -60,19 +60,31 @@ def test_jacobian_equals_lti_matrices(sym_damper_m113, dofs, wheels):
     plant = build_plant(v, dofs, wheels, act, geometry="linear")
     lin = plant.linearize()
     sys = hull_model(v, dofs, wheels, actuators=act.stations)
-    assert plant.states == tuple(sys.state_labels)
+    n = len(sys.state_labels)
+    assert plant.states[:n] == tuple(sys.state_labels)
     nc = plant.n_corners
     B = np.asarray(sys.B)
     scale_A = np.max(np.abs(sys.A))
-    np.testing.assert_allclose(lin["A"], sys.A, rtol=0, atol=1e-12 * scale_A)
-    np.testing.assert_allclose(lin["Bw"], B[:, :nc], rtol=0, atol=1e-12 * np.max(np.abs(B)))
-    if wheels == "rigid":
-        np.testing.assert_allclose(lin["Bwd"], B[:, nc : 2 * nc], atol=1e-12 * np.max(np.abs(B)))
-        Bu = B[:, 2 * nc :]
-    else:
-        assert np.all(lin["Bwd"] == 0)
-        Bu = B[:, nc:]
-    np.testing.assert_allclose(lin["Bu"], Bu, atol=1e-15)
+    A = lin["A"]
+    np.testing.assert_allclose(A[:n, :n], sys.A, rtol=0, atol=1e-12 * scale_A)
+    np.testing.assert_allclose(lin["Bw"][:n], B[:, :nc], rtol=0, atol=1e-12 * np.max(np.abs(B)))
+    np.testing.assert_allclose(
+        lin["Bwd"][:n], B[:, nc : 2 * nc], rtol=0, atol=1e-12 * np.max(np.abs(B))
+    )
+    np.testing.assert_allclose(lin["Bu"][:n], B[:, 2 * nc :], atol=1e-15)
+    _check_hanging_block(plant, A, n)
+
+
+def _check_hanging_block(plant, A, n):
+    """Rigid wheels carry one spring-compression state per corner (the hanging-wheel law).
+    In contact the hull does not see it (the station force is the road's), and it relaxes onto
+    the road compression with the drift time constant: ds/dt = ṡ_road + (s_road − s)/τ."""
+    if plant.wheels != "rigid":
+        assert plant.n_x == n
+        return
+    assert plant.n_x == n + plant.n_corners
+    assert np.all(A[:n, n:] == 0)
+    np.testing.assert_allclose(A[n:, n:], -np.eye(plant.n_corners) / HANG_TAU, rtol=1e-12)
 
 
 @pytest.mark.parametrize("dofs", DOFS)
@@ -82,8 +94,8 @@ def test_exact_geometry_jacobian_differs_by_static_pitch_only(sym_damper_m113, d
     plant = build_plant(sym_damper_m113, dofs, "rigid", geometry="exact")
     phi0 = plant.static.q[1]
     assert 1e-4 < abs(phi0) < 1e-2  # the M113 layout is not symmetric: it sits nose up/down
-    A = plant.linearize()["A"]
     A_lti = np.asarray(hull_model(sym_damper_m113, dofs).A)
+    A = plant.linearize()["A"][: len(A_lti), : len(A_lti)]
     rel = np.max(np.abs(A - A_lti)) / np.max(np.abs(A_lti))
     assert rel < 2 * phi0**2
     assert rel > 0.05 * phi0**2  # ... and the exact kinematics is really in use
@@ -93,8 +105,8 @@ def test_asymmetric_damper_linearises_to_compression_coefficient(vehicle):
     """At rest (ṡ = 0) the bilinear damper's slope is the compression coefficient μ1 (the
     branch ṡ ≥ 0): the linearisation is the LTI model built with μ1 on both strokes."""
     plant = build_plant(vehicle, geometry="linear")
-    A = plant.linearize()["A"]
     A_mu1 = np.asarray(hull_model(with_damper(vehicle, 11.9e3)).A)
+    A = plant.linearize()["A"][: len(A_mu1), : len(A_mu1)]
     np.testing.assert_allclose(A, A_mu1, atol=1e-12 * np.max(np.abs(A_mu1)))
 
 

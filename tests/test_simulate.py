@@ -274,7 +274,8 @@ def test_fig12_variants_collapse_for_linear_symmetric_characteristics(sym):
 def test_fig12_real_characteristics_move_the_response():
     """m113_real on the 0.1 m sine road: below resonance the characteristics move the steady
     amplitude by well under 5 %, the asymmetric damper adds a mean offset; at resonance
-    wheel lift-off dominates (the amplitude drops)."""
+    the wheels lift off and the amplitude drops (by 0.6 % with hanging wheels, the light-wheel
+    limit; the former clipped-force law, whose road kept driving the lifted damper, gave more)."""
     low, res = real_characteristics_effect(speeds_kmh=(15.0, 30.0), duration=10.0)
     for row in low.rows.values():
         assert abs(row["amplitude_ratio"] - 1.0) < 0.05
@@ -282,7 +283,7 @@ def test_fig12_real_characteristics_move_the_response():
         low.rows["nonlinear, linear characteristics"]["mean_offset_deg"]
     )
     assert res.rows["real characteristics"]["liftoff_fraction"] > 0.01
-    assert res.rows["real characteristics"]["amplitude_ratio"] < 0.98
+    assert res.rows["real characteristics"]["amplitude_ratio"] < 0.997
 
 
 # ---------------------------------------------------------------------------------------------

@@ -103,7 +103,7 @@ class DesignModel:
         Number of actuators (inputs) and of road corners.
     A, Bu, Bw, Bwd : ndarray
         Continuous design model ``Ẋ = A X + Bu u + Bw w + Bwd ẇ``; shapes (n, n), (n, n_u),
-        (n, n_w), (n, n_w) (``Bwd`` zero for unsprung wheels).
+        (n, n_w), (n, n_w) (for unsprung wheels ``Bwd`` is the contact damping).
     Phi, Gamma, E0, E1 : ndarray
         Sampled model ``X_{k+1} = Φ X_k + Γ u_k + E0 w_k + E1 w_{k+1}``.
     corner_x : ndarray, shape (n_w,)
@@ -166,9 +166,7 @@ class DesignModel:
         """
         n_u, n_w = self.n_u, self.n_w
         if name.startswith("u["):
-            labels = [self.hull.input_labels[2 * n_w + j] for j in range(n_u)]
-            if self.wheels != "rigid":
-                labels = [self.hull.input_labels[n_w + j] for j in range(n_u)]
+            labels = [s for s in self.hull.input_labels if s.startswith("u")]
             if name not in labels:
                 raise DesignError("output", name, "one of " + ", ".join(labels))
             D = np.zeros(n_u)
@@ -183,7 +181,7 @@ class DesignModel:
         C0 = np.asarray(self.hull.C)[i]
         D0 = np.asarray(self.hull.D)[i]
         Dw = D0[:n_w].copy()
-        Dwd = D0[n_w : 2 * n_w].copy() if self.wheels == "rigid" else np.zeros(n_w)
+        Dwd = D0[n_w : 2 * n_w].copy()
         Du = D0[-n_u:].copy()
         if self.lag:
             return np.concatenate([C0, Du]), np.zeros(n_u), Dw, Dwd
@@ -240,15 +238,15 @@ def design_model(
     A0 = np.asarray(hull.A)
     B0 = np.asarray(hull.B)
     n_h = A0.shape[0]
-    labels = hull.input_labels
-    n_w = sum(1 for s in labels if s.startswith("w["))
-    if n_w == 0:  # roll model: wL[..], wR[..]
-        n_w = sum(1 for s in labels if s.startswith("w") and not s.startswith("wdot"))
-    rigid = wheels == "rigid"
-    n_u = len(labels) - n_w * (2 if rigid else 1)
-    Bw0 = B0[:, :n_w]
-    Bwd0 = B0[:, n_w : 2 * n_w] if rigid else np.zeros((n_h, n_w))
-    Bu0 = B0[:, -n_u:]
+    labels = list(hull.input_labels)
+    # inputs by name: w[..] (or wL/wR), wdot[..], u[..] (hull_model's order for both wheel models)
+    iw = [j for j, s in enumerate(labels) if s.startswith("w") and not s.startswith("wdot")]
+    iwd = [j for j, s in enumerate(labels) if s.startswith("wdot")]
+    iu = [j for j, s in enumerate(labels) if s.startswith("u")]
+    n_w, n_u = len(iw), len(iu)
+    Bw0 = B0[:, iw]
+    Bwd0 = B0[:, iwd]
+    Bu0 = B0[:, iu]
     tau = actuator.time_constant
     if tau > 0.0:
         n = n_h + n_u

@@ -21,7 +21,7 @@ name           meaning                                                    unit
 ``*_dot``      velocities (``z_dot``, ``phi_dot``, ``y_dot[i]``)          m/s, rad/s
 ``z_acc``      bounce acceleration (also ``phi_acc``, ``psi_acc``)        m/s², rad/s²
 ``w[i]``       road height under station i (input)                        m
-``wdot[i]``    road velocity under station i (input, rigid wheels only)   m/s
+``wdot[i]``    road velocity under station i (input)                      m/s
 ``u[i]``       actuator force at station i, per side, + pushes hull up     N
 ``defl[i]``    suspension deflection, extension positive                  m
 ``defl_dot[i]`` its rate                                                   m/s
@@ -67,7 +67,8 @@ class HullMatrices:
     M, D, K : ndarray, shape (n_p, n_p)
         Mass (kg, kg·m²), damping and stiffness matrices (SI).
     Bw, Bwd : ndarray, shape (n_p, n_corners)
-        Road height and road velocity input matrices (``Bwd`` is zero for unsprung wheels).
+        Road height and road velocity input matrices (for unsprung wheels the contact
+        stiffness and contact damping ``k_t``, ``c_t`` acting on the wheel rows).
     Bu : ndarray, shape (n_p, n_act)
         Actuator force input matrix (per-side forces).
     actuated : tuple of int
@@ -130,7 +131,8 @@ def hull_matrices(
         ``("bounce", "pitch")`` or ``("bounce", "pitch", "roll")``.
     wheels : {"rigid", "unsprung"}
         Rigid wheels follow the road (the paper's infinitely rigid tyres); unsprung wheels
-        carry each station's road-wheel mass on its contact stiffness.
+        carry each station's road-wheel mass on its contact stiffness and contact damping
+        (``Station.contact_damping``, a Kelvin–Voigt pad between wheel and ground).
     actuators : bool or iterable of int
         Actuator force inputs at every station (True) or at the given 1-based stations.
 
@@ -177,15 +179,17 @@ def hull_matrices(
                     kt[c],
                     "a positive stiffness (N/m) for wheels='unsprung'",
                 )
+        ct = geo.per_corner([s.contact_damping for s in vehicle.stations])
         Wk = np.diag(mult * kt)
+        Wct = np.diag(mult * ct)
         coords = geo.coords + tuple(f"y{s}" for s in geo.suffix)
         M = np.block(
             [[geo.mass_matrix, np.zeros((nq, nc))], [np.zeros((nc, nq)), np.diag(mult * mw)]]
         )
         K = np.block([[G.T @ Wc @ G, -G.T @ Wc], [-Wc @ G, Wc + Wk]])
-        D = np.block([[G.T @ Wd @ G, -G.T @ Wd], [-Wd @ G, Wd]])
+        D = np.block([[G.T @ Wd @ G, -G.T @ Wd], [-Wd @ G, Wd + Wct]])
         Bw = np.vstack([np.zeros((nq, nc)), Wk])
-        Bwd = np.zeros((nq + nc, nc))
+        Bwd = np.vstack([np.zeros((nq, nc)), Wct])
         Bu = np.vstack([G.T @ Wm, -Wm])
         Sp = np.hstack([G, -np.eye(nc)])
         Sw = np.zeros((nc, nc))
@@ -217,7 +221,8 @@ def hull_model(
         asymmetric layout) or ``("bounce", "pitch", "roll")`` (left and right road inputs).
     wheels : {"rigid", "unsprung"}
         ``"rigid"``: inputs are road height ``w[i]`` and road velocity ``wdot[i]`` under each
-        station (the dampers see the road velocity). ``"unsprung"``: road height only.
+        station (the dampers see the road velocity). ``"unsprung"``: the same inputs; the
+        road velocity drives the contact damping (zero columns when it is 0).
     actuators : bool or iterable of int
         Add per-side force inputs ``u[i]`` between hull and wheel.
     name : str, optional
@@ -227,8 +232,8 @@ def hull_model(
     -------
     control.StateSpace
         States ``(z, phi[, psi], [y...], z_dot, phi_dot[, psi_dot], [y_dot...])``; for the
-        default model exactly ``(z, phi, z_dot, phi_dot)``. Inputs ``w[..]``, ``wdot[..]``
-        (rigid), ``u[..]``. Outputs: the states, accelerations ``z_acc``, ``phi_acc``
+        default model exactly ``(z, phi, z_dot, phi_dot)``. Inputs ``w[..]``, ``wdot[..]``,
+        ``u[..]`` (always in this order). Outputs: the states, accelerations ``z_acc``, ``phi_acc``
         (``psi_acc``), ``defl[i]``, ``defl_dot[i]``, ``force[i]``, ``contact[i]`` (unsprung) and
         ``acc_NAME`` per crew point (see the module docstring for units).
     """
@@ -263,15 +268,14 @@ def hull_state_space(
     nc = geo.n_corners
     Minv = np.linalg.inv(hm.M)
     A = hm.state_matrix()
-    # input columns: w, (wdot), u
+    # input columns: w, wdot, u (both wheel models)
     rigid = hm.wheels == "rigid"
-    Bsec = [hm.Bw] + ([hm.Bwd] if rigid else []) + [hm.Bu]
+    Bsec = [hm.Bw, hm.Bwd, hm.Bu]
     Bp = np.hstack(Bsec)
     n_in = Bp.shape[1]
     B = np.vstack([np.zeros((n_p, n_in)), Minv @ Bp])
     inputs = [f"w{s}" for s in geo.suffix]
-    if rigid:
-        inputs += [f"wdot{s}" for s in geo.suffix]
+    inputs += [f"wdot{s}" for s in geo.suffix]
     inputs += [f"u{geo.suffix[c]}" for c in hm.actuated]
     states = list(hm.coords) + [dot_name(c) for c in hm.coords]
 
@@ -296,8 +300,7 @@ def hull_state_space(
     w_cols = np.zeros((nc, n_in))
     w_cols[:, :nc] = hm.Sw
     wd_cols = np.zeros((nc, n_in))
-    if rigid:
-        wd_cols[:, nc : 2 * nc] = hm.Sw
+    wd_cols[:, nc : 2 * nc] = hm.Sw
     defl_C = np.hstack([hm.Sp, np.zeros((nc, n_p))])
     rate_C = np.hstack([np.zeros((nc, n_p)), hm.Sp])
     for c in range(nc):
@@ -317,11 +320,17 @@ def hull_state_space(
             C_c[c] * w_cols[c] + mu_c[c] * wd_cols[c] + u_cols[c],
         )
     if not rigid:
+        # dynamic contact force per side: k_t (w − y) + c_t (ẇ − ẏ)
         kt = geo.per_corner([s.contact_stiffness for s in vehicle.stations])
+        ct = geo.per_corner([s.contact_damping for s in vehicle.stations])
         for c in range(nc):
             crow = np.zeros(n_x)
             crow[nq + c] = -kt[c]
-            add(f"contact{geo.suffix[c]}", crow, kt[c] * w_cols[c])
+            crow[n_p + nq + c] = -ct[c]
+            drow = np.zeros(n_in)
+            drow[c] = kt[c]
+            drow[nc + c] = ct[c]
+            add(f"contact{geo.suffix[c]}", crow, drow)
     for crew in vehicle.crew:
         r = point_row(crew.x, crew.y, dofs)
         add(f"acc_{crew.name}", r @ acc_C[:nq], r @ acc_D[:nq])

@@ -147,7 +147,7 @@ class LinearModel:
 
     @property
     def rigid(self) -> bool:
-        """True for rigid wheels (road velocity is an input)."""
+        """True for rigid wheels (the wheels follow the road)."""
         return self.wheels == "rigid"
 
     @property
@@ -169,32 +169,28 @@ class LinearModel:
         -------
         dict
             ``Bw``, ``Bwd``, ``Bu`` (shapes (n_x, n_corners), (n_x, n_corners), (n_x, n_u)) and
-            ``Dw``, ``Dwd``, ``Du`` (rows of every output); ``Bwd``/``Dwd`` are zero for
-            unsprung wheels.
+            ``Dw``, ``Dwd``, ``Du`` (rows of every output), selected by input name. For
+            unsprung wheels ``Bwd``/``Dwd`` carry the contact damping (zero without it).
         """
 
         def build():
             sys = self.system
             B = np.asarray(sys.B, dtype=float)
             D = np.asarray(sys.D, dtype=float)
-            nc = self.geometry.n_corners
-            if self.rigid:
-                cols = {"w": slice(0, nc), "wd": slice(nc, 2 * nc), "u": slice(2 * nc, None)}
-                return {
-                    "Bw": B[:, cols["w"]],
-                    "Bwd": B[:, cols["wd"]],
-                    "Bu": B[:, cols["u"]],
-                    "Dw": D[:, cols["w"]],
-                    "Dwd": D[:, cols["wd"]],
-                    "Du": D[:, cols["u"]],
-                }
+            labels = list(sys.input_labels)
+            geo = self.geometry
+            cols = {
+                "w": [labels.index(f"w{s}") for s in geo.suffix],
+                "wd": [labels.index(f"wdot{s}") for s in geo.suffix],
+                "u": [labels.index(f"u{geo.suffix[c]}") for c in self.matrices.actuated],
+            }
             return {
-                "Bw": B[:, :nc],
-                "Bwd": np.zeros((B.shape[0], nc)),
-                "Bu": B[:, nc:],
-                "Dw": D[:, :nc],
-                "Dwd": np.zeros((D.shape[0], nc)),
-                "Du": D[:, nc:],
+                "Bw": B[:, cols["w"]],
+                "Bwd": B[:, cols["wd"]],
+                "Bu": B[:, cols["u"]],
+                "Dw": D[:, cols["w"]],
+                "Dwd": D[:, cols["wd"]],
+                "Du": D[:, cols["u"]],
             }
 
         return self._once("split", build)

@@ -11,10 +11,22 @@ corners, multiplicities, signal suffixes), with what the paper's analytic model 
   table;
 - jounce and rebound stops beyond ``jounce_travel``/``rebound_travel`` from static (stiff
   progressive elements);
-- wheel lift-off: with rigid (massless) wheels a station's total force on the hull is limited
-  to ``≥ 0`` (spring + damper + stop + actuator, static preload included: a road wheel cannot
-  pull the hull down); with unsprung wheels the track–ground contact is one-sided,
-  ``k_t·max(0, w − y)``;
+- wheel lift-off. Rigid (massless) wheels, ``lift_off="hanging"`` (the default, the limit of a
+  light wheel): in contact a station's force on the hull is ``max(0, F)`` with ``F`` the spring
+  + damper + stop + actuator force at the road's compression ``s_road = w − Δ`` (static preload
+  included: a road wheel cannot pull the hull down). Each corner has one extra state, the
+  spring compression ``s`` of its possibly hanging wheel (``s_spring[i]``, m from unloaded):
+  in contact ``ṡ = max(ṡ_road + (s_road − s)/τ, ṡ_free(s))`` (τ = :data:`HANG_TAU`, the
+  drift correction), lifted (``s > s_road +`` :data:`HANG_GAP`) the station carries no force
+  and ``ṡ = ṡ_free(s)``, the rate at which the damper balances the spring, stop and actuator
+  forces (``F(s, ṡ_free) = 0``; the inverse of the piecewise-linear compression/rebound law,
+  or of the damper table). Contact resumes when the road comes back up to the hanging wheel.
+  A station without damper relaxes instantly (its massless wheel hangs at the spring's
+  zero-force position), so there ``s`` just follows the road and the clipped force is
+  already exact. ``lift_off="clip"`` is the former law (force ``max(0, F(s_road, ṡ_road))``
+  with no hanging state: after lift-off the road keeps driving the damper). Unsprung wheels:
+  one-sided Kelvin–Voigt contact, ``N = max(0, k_t·δ + c_t·δ̇)`` while ``δ = w − y > 0``,
+  else 0;
 - large angles: the hull point above corner c at body position ``(x_c, y_c, 0)`` (attachment at
   CG height) is displaced vertically by ``Δ_c = z + x_c·sin φ + y_c·cos φ·sin ψ`` (roll about
   the body x axis, then pitch; ``geometry="exact"``), and the station force (vertical, the
@@ -58,6 +70,7 @@ from tracksusp.sim.characteristics import (
     STOP_STIFFNESS,
     MonotoneTable,
     damper_table,
+    monotone_table,
     spring_table,
     stop_tangent_stiffness,
 )
@@ -65,6 +78,8 @@ from tracksusp.vehicle import GRAVITY, Vehicle
 
 __all__ = [
     "GEOMETRIES",
+    "LIFT_OFF_LAWS",
+    "HANG_TAU",
     "StaticEquilibrium",
     "NonlinearPlant",
     "build_plant",
@@ -76,6 +91,13 @@ GEOMETRIES = ("exact", "linear")
 
 #: Stop positions used when a travel is infinite (m of compression): far away, finite in C.
 _FAR = 1.0e6
+#: Time constant pulling a wheel's spring-compression state back onto the road in contact (s):
+#: four default RK4 steps, so that integration drift dies out within a few steps.
+HANG_TAU = 4.0e-3
+#: A rigid wheel counts as lifted when its spring compression exceeds the road's by this (m).
+HANG_GAP = 1.0e-6
+#: Wheel-ground contact laws of the rigid-wheel plant (``lift_off`` of :func:`build_plant`).
+LIFT_OFF_LAWS = ("hanging", "clip")
 
 
 def effective_vehicle(vehicle: Vehicle, actuator: ActuatorSpec | None) -> Vehicle:
@@ -192,7 +214,9 @@ class NonlinearPlant:
         self.actuator = actuator
         self.geometry = geometry
         self.bump_stops = bool(bump_stops)
-        self.lift_off = bool(lift_off)
+        law = "hanging" if lift_off is True else lift_off
+        self.lift_off = law is not False
+        self.lift_off_law = law if self.lift_off else None
         self.stop_stiffness, self.stop_progression = stop
         geo = hull_geometry(vehicle, dofs)
         self.geometry_: HullGeometry = geo
@@ -210,13 +234,16 @@ class NonlinearPlant:
         self.n_u = len(self.actuated)
         self.has_lag = actuator is not None and actuator.time_constant > 0.0
         self.n_lag = self.n_u if self.has_lag else 0
-        self.n_x = 2 * self.n_p + self.n_lag
+        self.hanging = rigid and self.lift_off_law == "hanging"
+        self.n_hang = nc if self.hanging else 0
+        self.n_x = 2 * self.n_p + self.n_lag + self.n_hang
         coords = geo.coords + (() if rigid else tuple(f"y{s}" for s in geo.suffix))
         self.coords = coords
         self.states = (
             coords
             + tuple(dot_name(c) for c in coords)
             + tuple(f"f_act{geo.suffix[c]}" for c in self.actuated[: self.n_lag])
+            + tuple(f"s_spring{geo.suffix[c]}" for c in range(self.n_hang))
         )
         self.suffix = geo.suffix
 
@@ -224,13 +251,17 @@ class NonlinearPlant:
         self._springs = [spring_table(s) for s in st]
         self._dampers = [s.damper for s in st]
         self._damper_tables = [damper_table(s.damper) for s in st]
+        self._damper_inverses = [
+            None if t is None else _inverse_table(t, vehicle.stations[k].damper)
+            for t, k in zip(self._damper_tables, geo.station, strict=True)
+        ]
         self.structure = (
-            "plant-v1",
+            "plant-v2",
             self.dofs,
             wheels,
             geometry,
             self.bump_stops,
-            self.lift_off,
+            self.lift_off_law,
             tuple(None if t is None else t.n for t in self._springs),
             tuple(None if t is None else t.n for t in self._damper_tables),
             tuple(d is not None for d in self._dampers),
@@ -241,7 +272,9 @@ class NonlinearPlant:
         self._build()
         self.static = self._solve_static()
         self._set_static(self.static)
-        self.x_static = np.concatenate([self.static.q, np.zeros(self.n_p + self.n_lag)])
+        self.x_static = np.concatenate(
+            [self.static.q, np.zeros(self.n_p + self.n_lag), self.static.compression[: self.n_hang]]
+        )
 
     # ------------------------------------------------------------------------------------
     # symbolic model
@@ -267,6 +300,13 @@ class NonlinearPlant:
             None if t is None else P.add(f"damper{c}", t.parameters())
             for c, t in enumerate(self._damper_tables)
         ]
+        if self.hanging:
+            inverse_p = [
+                None if t is None else P.add(f"damper_inverse{c}", t.parameters())
+                for c, t in enumerate(self._damper_inverses)
+            ]
+            tau_h = P.add("hang_tau", HANG_TAU)
+            gap_h = P.add("hang_gap", HANG_GAP)
         if self.bump_stops:
             s_j = P.add("s_jounce", np.full(nc, _FAR))
             s_r = P.add("s_rebound", np.full(nc, -_FAR))
@@ -275,6 +315,7 @@ class NonlinearPlant:
         if not rigid:
             m_w = P.add("m_w", geo.per_corner([s.unsprung_mass for s in veh.stations]))
             k_t = P.add("k_t", geo.per_corner([s.contact_stiffness for s in veh.stations]))
+            c_t = P.add("c_t", geo.per_corner([s.contact_damping for s in veh.stations]))
         if self.has_lag:
             tau = P.add("tau", np.full(self.n_lag, self.actuator.time_constant))
         crew = P.add("crew", [v for c in veh.crew for v in (c.x, c.y, c.z)] or [0.0])
@@ -306,26 +347,34 @@ class NonlinearPlant:
             s = yw - delta
             sd = ywd - delta_dot
 
-        f_spring, f_damp, f_stop, f_act = [], [], [], []
-        for c in range(nc):
-            tab = self._springs[c]
-            f_spring.append(
-                C[c] * s[c] if tab is None else MonotoneTable.expression(s[c], spring_p[c], tab.n)
-            )
-            dt_ = self._damper_tables[c]
-            if dt_ is not None:
-                f_damp.append(-MonotoneTable.expression(-sd[c], damper_p[c], dt_.n))
-            elif self._dampers[c] is None:
-                f_damp.append(ca.SX(0.0))
-            else:
-                f_damp.append(ca.if_else(sd[c] >= 0, mu1[c] * sd[c], mu2[c] * sd[c]))
-            if self.bump_stops:
-                pj = ca.fmax(s[c] - s_j[c], 0.0)
-                pr = ca.fmax(s_r[c] - s[c], 0.0)
-                f_stop.append(k_stop * (pj * (1 + pj / p_ref) - pr * (1 + pr / p_ref)))
-            else:
-                f_stop.append(ca.SX(0.0))
-        lag = x[2 * n_p :]
+        def elements(s, sd):
+            """Spring, damper and stop forces per corner at compression s and its rate sd."""
+            f_spring, f_damp, f_stop = [], [], []
+            for c in range(nc):
+                tab = self._springs[c]
+                f_spring.append(
+                    C[c] * s[c]
+                    if tab is None
+                    else MonotoneTable.expression(s[c], spring_p[c], tab.n)
+                )
+                dt_ = self._damper_tables[c]
+                if dt_ is not None:
+                    f_damp.append(-MonotoneTable.expression(-sd[c], damper_p[c], dt_.n))
+                elif self._dampers[c] is None:
+                    f_damp.append(ca.SX(0.0))
+                else:
+                    f_damp.append(ca.if_else(sd[c] >= 0, mu1[c] * sd[c], mu2[c] * sd[c]))
+                if self.bump_stops:
+                    pj = ca.fmax(s[c] - s_j[c], 0.0)
+                    pr = ca.fmax(s_r[c] - s[c], 0.0)
+                    f_stop.append(k_stop * (pj * (1 + pj / p_ref) - pr * (1 + pr / p_ref)))
+                else:
+                    f_stop.append(ca.SX(0.0))
+            return f_spring, f_damp, f_stop
+
+        f_spring, f_damp, f_stop = elements(s, sd)
+        f_act = []
+        lag = x[2 * n_p : 2 * n_p + self.n_lag]
         act_force = lag if self.has_lag else u
         for c in range(nc):
             if c in self.actuated:
@@ -334,15 +383,59 @@ class NonlinearPlant:
                 f_act.append(ca.SX(0.0))
         Fs, Fd, Fst, Fa = (ca.vertcat(*v) for v in (f_spring, f_damp, f_stop, f_act))
         F_unit = Fs + Fd + Fst + Fa
-        if rigid:
+        if self.hanging:
+            # spring compression of the possibly hanging wheel (one state per corner)
+            sh = x[2 * n_p + self.n_lag :]
+            hang_parts, f_eff, lift_h, s_out, sd_out = [], [], [], [], []
+            stops = (s_j, s_r, k_stop, p_ref) if self.bump_stops else None
+            for c in range(nc):
+                if self._dampers[c] is None:  # no damper: relaxes instantly, follows the road
+                    hang_parts.append(sd[c] + (s[c] - sh[c]) / tau_h)
+                    lift_h.append(ca.if_else(F_unit[c] > 0, 0.0, 1.0))
+                    f_eff.append(F_unit[c])
+                    s_out.append(s[c])
+                    sd_out.append(sd[c])
+                    continue
+                g_c = self._free_force(c, sh[c], spring_p, C, stops, f_act[c])
+                inv = self._damper_inverses[c]
+                if inv is None:
+                    v_free = ca.if_else(-g_c >= 0, -g_c / mu1[c], -g_c / mu2[c])
+                else:  # Fd(v) = −T(−v) = −g  →  v = −T⁻¹(g)
+                    v_free = -MonotoneTable.expression(g_c, inverse_p[c], inv.n)
+                hanging = sh[c] > s[c] + gap_h
+                v_contact = ca.fmax(sd[c] + (s[c] - sh[c]) / tau_h, v_free)
+                rate = ca.if_else(hanging, v_free, v_contact)
+                hang_parts.append(rate)
+                lift_h.append(ca.if_else(hanging, 1.0, ca.if_else(F_unit[c] > 0, 0.0, 1.0)))
+                f_eff.append(ca.if_else(hanging, 0.0, F_unit[c]))
+                s_out.append(ca.if_else(hanging, sh[c], s[c]))
+                sd_out.append(ca.if_else(hanging, rate, sd[c]))
+            F_hull = ca.fmax(ca.vertcat(*f_eff), 0.0)
+            s_defl, sd_defl = ca.vertcat(*s_out), ca.vertcat(*sd_out)
+            # element forces reported at the wheel's own compression (equal in contact)
+            Fs, Fd, Fst = (ca.vertcat(*v) for v in elements(s_defl, sd_defl))
+            contact = F_hull
+            lifted = ca.vertcat(*lift_h)
+            s_dot_hang = ca.vertcat(*hang_parts)
+        elif rigid:
             F_hull = ca.fmax(F_unit, 0.0) if self.lift_off else F_unit
             contact = F_hull
             lifted = ca.if_else(F_unit > 0, 0.0, 1.0)
+            s_defl, sd_defl = s, sd
         else:
             F_hull = F_unit
             gap = w - q[nq:]
-            contact = k_t * (ca.fmax(gap, 0.0) if self.lift_off else gap)
+            gap_dot = wd - qd[nq:]
+            kv = k_t * gap + c_t * gap_dot
+            contact = ca.if_else(gap > 0, ca.fmax(kv, 0.0), 0.0) if self.lift_off else kv
             lifted = ca.if_else(gap > 0, 0.0, 1.0)
+            s_defl, sd_defl = s, sd
+        # bilateral generalised forces (N, N·m) for the static solve: at rest every wheel is on
+        # the ground, and clipped forces would make the Newton Jacobian singular on the way
+        Q_bil = ca.mtimes(Jc.T, mult * F_unit)
+        Q_bil[0] = Q_bil[0] - mass[0] * g
+        if not rigid:
+            Q_bil = ca.vertcat(Q_bil, (-F_unit + k_t * (w - q[nq:])) - m_w * g)
         Q = ca.mtimes(Jc.T, mult * F_hull)
         Q[0] = Q[0] - mass[0] * g
         qdd_h = Q / mass
@@ -352,6 +445,8 @@ class NonlinearPlant:
             parts = [qd, qdd_h, qdd_w]
         if self.has_lag:
             parts.append((u - lag) / tau)
+        if self.hanging:
+            parts.append(s_dot_hang)
         xdot = ca.vertcat(*parts)
         p = P.vector_sym()
         args = [x, w, wd, u, p]
@@ -373,9 +468,9 @@ class NonlinearPlant:
             put(f"{sym}_acc", qdd_h[k])
         sfx = geo.suffix
         for c in range(nc):
-            put(f"defl{sfx[c]}", s0[c] - s[c])
+            put(f"defl{sfx[c]}", s0[c] - s_defl[c])
         for c in range(nc):
-            put(f"defl_dot{sfx[c]}", -sd[c])
+            put(f"defl_dot{sfx[c]}", -sd_defl[c])
         for c in range(nc):
             put(f"force{sfx[c]}", F_hull[c] - F0[c])
         for c in range(nc):
@@ -396,12 +491,15 @@ class NonlinearPlant:
             if self.bump_stops:
                 put(
                     f"bump_stop{sfx[c]}",
-                    ca.if_else(s[c] > s_j[c], 1.0, ca.if_else(s[c] < s_r[c], -1.0, 0.0)),
+                    ca.if_else(s_defl[c] > s_j[c], 1.0, ca.if_else(s_defl[c] < s_r[c], -1.0, 0.0)),
                 )
             else:
                 put(f"bump_stop{sfx[c]}", ca.SX(0.0))
         for j, c in enumerate(self.actuated):
             put(f"u{sfx[c]}", act_force[j])
+        if self.hanging:
+            for c in range(nc):
+                put(f"s_spring{sfx[c]}", x[2 * n_p + self.n_lag + c])
         for k, cp in enumerate(veh.crew):
             cx, cy, cz = crew[3 * k], crew[3 * k + 1], crew[3 * k + 2]
             if self.geometry == "exact":
@@ -418,11 +516,23 @@ class NonlinearPlant:
         self.output_names = tuple(onames)
         self.outputs = ca.Function("outputs", args, [ca.vertcat(*out)], names, ["y"])
         # pieces used by the static solve and the energy checks
+        self._static_res = ca.Function("static_res", args, [Q_bil], names, ["Q"])
         self._static_fun = ca.Function(
             "static_parts", args, [Fs, F_hull, contact, s], names, ["Fs", "F", "N", "s"]
         )
         self.p = P.vector()
         self.parameter_layout = tuple(P.names)
+
+    def _free_force(self, c, sc, spring_p, C, stops, f_act):
+        """Spring + stop + actuator force of corner ``c`` at spring compression ``sc`` (SX)."""
+        tab = self._springs[c]
+        f = C[c] * sc if tab is None else MonotoneTable.expression(sc, spring_p[c], tab.n)
+        if stops is not None:
+            s_j, s_r, k_stop, p_ref = stops
+            pj = ca.fmax(sc - s_j[c], 0.0)
+            pr = ca.fmax(s_r[c] - sc, 0.0)
+            f = f + k_stop * (pj * (1 + pj / p_ref) - pr * (1 + pr / p_ref))
+        return f + f_act
 
     # ------------------------------------------------------------------------------------
     # static equilibrium
@@ -435,10 +545,11 @@ class NonlinearPlant:
         n_p = self.n_p
         qs = ca.SX.sym("q", n_p)
         w0, wd0, u0 = self._zero_inputs()
-        xs = ca.vertcat(qs, ca.DM.zeros(n_p + self.n_lag))
-        acc = self.rhs(xs, w0, wd0, u0, self.p)[n_p : 2 * n_p]
+        # hanging-wheel states far below the road: every wheel in contact during the solve
+        hang0 = np.full(self.n_hang, -_FAR)
+        xs = ca.vertcat(qs, ca.DM.zeros(n_p + self.n_lag), hang0)
         Mdiag = self._mass_diag()
-        res = acc * Mdiag  # generalised force imbalance (N, N·m)
+        res = self._static_res(xs, w0, wd0, u0, self.p)  # generalised force imbalance (N, N·m)
         fres = ca.Function("res", [qs], [res, ca.jacobian(res, qs)])
         # first guess: the linear model's static equilibrium (K q = gravity forces, the one
         # linear static solve; exact for linear springs and small angles)
@@ -470,7 +581,7 @@ class NonlinearPlant:
             raise NumericalError(
                 f"static equilibrium not found (imbalance {resid:.3g} after {it} iterations)"
             )
-        x = np.concatenate([q, np.zeros(n_p + self.n_lag)])
+        x = np.concatenate([q, np.zeros(n_p + self.n_lag), hang0])
         Fs, F, N, s = (np.asarray(v).ravel() for v in self._static_fun(x, w0, wd0, u0, self.p))
         if np.any(F <= 0) or np.any(N <= 0):
             raise NumericalError("static equilibrium has a wheel off the ground")
@@ -503,6 +614,27 @@ class NonlinearPlant:
     def parameter(self, name: str) -> np.ndarray:
         """The numeric value of one named parameter (a copy)."""
         return self.p[self._P.index[name]].copy()
+
+    def on_road(self, x, w) -> np.ndarray:
+        """``x`` with every hanging-wheel state put on the road (``s = w − Δ``, m).
+
+        The start of a run: each wheel's spring compression is the road's under the hull's
+        initial position, plus what ``x`` holds beyond the static compression (a deviation the
+        caller asked for). Plants without hanging states return ``x`` unchanged (a copy).
+
+        Parameters
+        ----------
+        x : ndarray, shape (n_x,)
+        w : ndarray, shape (n_corners,)
+            Road height under each corner (m).
+        """
+        x = np.array(x, dtype=float)
+        if not self.n_hang:
+            return x
+        w0, wd0, u0 = self._zero_inputs()
+        s_road = np.asarray(self._static_fun(x, w, wd0, u0, self.p)[3]).ravel()
+        x[-self.n_hang :] = s_road + (x[-self.n_hang :] - self.static.compression)
+        return x
 
     def evaluate(self, x, w=None, wdot=None, u=None) -> dict[str, np.ndarray]:
         """Named outputs at one state (numpy), road and actuator input default 0."""
@@ -578,9 +710,43 @@ class NonlinearPlant:
         )
         A = hm.state_matrix()
         lam = float(np.max(np.abs(np.linalg.eigvals(A))))
+        if self.hanging:
+            # hanging-wheel states: dṡ/ds = −(C + k_stop)/μ (damper's softest slope), and the
+            # drift correction 1/τ
+            lam = max(lam, 1.0 / HANG_TAU)
+            for st_ in veh.stations:
+                d = st_.damper
+                if d is None:
+                    continue
+                tab = damper_table(d)
+                mu_min = (
+                    min(d.compression, d.rebound)
+                    if tab is None
+                    else float(np.min(np.diff(tab.values) / np.diff(tab.knots)))
+                )
+                spring = spring_table(st_)
+                C = (
+                    st_.stiffness
+                    if spring is None
+                    else float(np.max(spring.derivative(spring.knots)))
+                )
+                if mu_min > 0:
+                    lam = max(lam, (C + k_extra) / mu_min)
         if self.has_lag:
             lam = max(lam, 1.0 / self.actuator.time_constant)
         return lam
+
+
+def _inverse_table(table: MonotoneTable, damper=None) -> MonotoneTable:
+    """The inverse (resisting force N → extension velocity m/s) of a damper table."""
+    f = np.asarray(table.values, dtype=float)
+    if np.any(np.diff(f) <= 0):
+        raise DesignError(
+            "vehicle.dampers.force_table",
+            f,
+            "strictly increasing forces (the hanging-wheel law inverts the damper table)",
+        )
+    return monotone_table(f, table.knots, "vehicle.dampers (inverse)")
 
 
 def build_plant(
@@ -609,8 +775,12 @@ def build_plant(
         Hull-point kinematics (see the module docstring).
     bump_stops : bool
         Model the jounce/rebound stops beyond each station's travel.
-    lift_off : bool
-        One-sided wheel–ground contact (rigid: station force ≥ 0).
+    lift_off : bool or {"hanging", "clip"}
+        One-sided wheel–ground contact. Rigid wheels: ``True``/``"hanging"`` (a lifted wheel
+        hangs, its spring and damper relaxing, until the road meets it again; one extra state
+        per corner) or ``"clip"`` (the former law, station force ``max(0, F)`` at the road's
+        deflection). Unsprung wheels: any true value is the one-sided Kelvin–Voigt contact.
+        ``False``: bilateral contact.
     stop_stiffness : float
         Initial stop rate per side (N/m), default :data:`~tracksusp.sim.characteristics.STOP_STIFFNESS`.
     stop_progression : float
@@ -634,6 +804,8 @@ def build_plant(
     check_choice("geometry", geometry, GEOMETRIES)
     if actuator is not None and not isinstance(actuator, ActuatorSpec):
         raise DesignError("actuator", actuator, "an ActuatorSpec or None")
+    if lift_off is not True and lift_off is not False and lift_off not in LIFT_OFF_LAWS:
+        raise DesignError("lift_off", lift_off, "True, False, 'hanging' or 'clip'")
     check_positive("stop_stiffness", stop_stiffness, "N/m")
     check_positive("stop_progression", stop_progression, "m")
     veh = effective_vehicle(vehicle, actuator)

@@ -301,7 +301,8 @@ class NonlinearRunner:
         self.actuated = plant.actuated
 
     def x_init(self, dev: np.ndarray) -> np.ndarray:
-        return self.plant.x_static + dev
+        # hanging-wheel states start on the road under the initial hull position
+        return self.plant.on_road(self.plant.x_static + dev, self.W[0])
 
     def deviation(self, x: np.ndarray) -> np.ndarray:
         return x - self.plant.x_static
