@@ -112,13 +112,13 @@ def test_unsprung_frequency_response_equals_second_order_solve(vehicle, waveleng
         for i in range(n):
             A[2 + i, 2 + i] += om**2 * mw[i]
         p = np.linalg.solve(A, f)
-        contact = lambda i: (kt[i] + jw * ct[i]) * (w[i] - p[2 + i])  # noqa: E731
+        contact = (kt + jw * ct) * (w - p[2:])
         for name, ref in (
             ("z", p[0]),
             ("phi", p[1]),
             ("y[3]", p[4]),
-            ("contact[3]", contact(2)),
-            ("contact[1]", contact(0)),
+            ("contact[3]", contact[2]),
+            ("contact[1]", contact[0]),
         ):
             got = H[name][j]
             assert abs(got - ref) <= 1e-9 * abs(ref) + 1e-15, (name, V, got, ref)
