@@ -192,3 +192,31 @@ def test_broken_crg_files_are_refused(tmp_path):
         read_crg(curved)
     with pytest.raises(DesignError, match="existing"):
         read_crg(tmp_path / "missing.crg")
+
+
+def test_simulate_envelope_runs_on_the_wheel_envelope():
+    """``simulate(..., envelope=True)`` drives every station on the wheel envelope of the
+    road, computed once over the stretch the stations cover: the same run on the
+    precomputed envelope profile is identical; on a road with dips narrower than the wheel
+    (class E up to 20 cycles/m) the envelope run differs from the profile run, and the stations never
+    see a road below the profile (the envelope is an upper bound)."""
+    import tracksusp
+
+    v = tracksusp.m113()
+    road = Iso8608Road("E", length=120.0, seed=3, band=(0.011, 20.0))
+    V, T = 5.0, 10.0
+    x = np.asarray(v.x)
+    x0 = -float(np.min(x))  # the default start: the rear station on x = 0
+    env = wheel_envelope(road, v.wheel_radius, (x0 + np.min(x), x0 + np.max(x) + V * T))
+    a = tracksusp.simulate(v, road, V, T, envelope=True)
+    b = tracksusp.simulate(v, env, V, T, start=x0)
+    c = tracksusp.simulate(v, road, V, T)
+    np.testing.assert_array_equal(a["pitch"], b["pitch"])
+    # between its grid points the envelope is linear: below a profile of curvature κ by at
+    # most κ·dx²/8 (and the grid maximum misses the same again)
+    dx = road.grid_spacing
+    xg = np.arange(0.0, 60.0, dx)
+    kappa = np.max(np.abs(np.diff(road.height(xg), 2))) / dx**2
+    assert np.all(a.stack("w") >= c.stack("w") - kappa * dx**2 / 4)
+    assert np.max(np.abs(a["pitch"] - c["pitch"])) > 1e-3 * np.max(np.abs(c["pitch"]))
+    assert a.meta["envelope"] and a.meta["wheel_radius"] == v.wheel_radius

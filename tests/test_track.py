@@ -3,6 +3,7 @@ tension in the hull's equilibrium (hand-solved)."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -10,6 +11,7 @@ import pytest
 
 from tracksusp.errors import DesignError
 from tracksusp.linear import linear_model
+from tracksusp.sim import simulate
 from tracksusp.track import Track, shoe_bridging, track_run, with_track_tension
 from tracksusp.vehicle import GRAVITY, Station, Vehicle
 
@@ -87,3 +89,24 @@ def test_static_tension_in_the_hull_equilibrium_by_hand():
     lam = linear_model(tracked).eigen.values
     wb = math.sqrt(4 * (150e3 + k_g) / v.sprung_mass)
     assert np.min(np.abs(np.abs(lam) - wb)) < 1e-9 * wb
+
+
+def test_simulate_track_static_tension_in_the_nonlinear_equilibrium():
+    """``simulate(..., track=True)``: the nonlinear plant's computed static equilibrium of the
+    hand-solved two-station vehicle has every spring compressed by (m·g/4 + T·sin β)/(C + k_g)
+    (the Newton solve of the force balance, not the table's interpolation); without the track
+    by m·g/4/C. A vehicle without track data is refused."""
+    v = _two_station()
+    T, beta, ell = 2.0e4, math.radians(20), 0.6
+    tracked = dataclasses.replace(v, track=Track(T, beta, beta, ell, ell))
+    k_g = T * math.cos(beta) ** 2 / ell
+    F = T * math.sin(beta)
+    load = v.sprung_mass * GRAVITY / 4
+    for track, expected in ((True, (load + F) / (150e3 + k_g)), (False, load / 150e3)):
+        tr = simulate(tracked, None, 1.0, 0.01, "nonlinear", track=track)
+        comp = tr.meta["static"]["compression"]
+        for name in ("compression[1]", "compression[2]"):
+            assert comp[name] == pytest.approx(expected, rel=1e-9)
+        assert tr.meta["track"] is track
+    with pytest.raises(DesignError, match="track"):
+        simulate(v, None, 1.0, 0.01, "nonlinear", track=True)

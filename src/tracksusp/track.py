@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from tracksusp.errors import DesignError, check_nonnegative, check_positive
+from tracksusp.road.envelope import bridged_heights
 from tracksusp.vehicle import Vehicle
 
 __all__ = ["Track", "track_run", "shoe_bridging", "with_track_tension"]
@@ -130,18 +131,7 @@ def shoe_bridging(height, dx: float, shoe_pitch: float) -> np.ndarray:
     numpy.ndarray, shape (n,)
         ``max over |ξ − x| ≤ p/2 of h(ξ)`` (ends held).
     """
-    h = np.asarray(height, dtype=float)
-    dx = check_positive("dx", dx, "m")
-    k = int(math.floor(0.5 * check_nonnegative("shoe_pitch", shoe_pitch, "m") / dx + 1e-12))
-    if k == 0:
-        return h.copy()
-    padded = np.concatenate([np.full(k, h[0]), h, np.full(k, h[-1])])
-    out = h.copy()
-    n = h.size
-    for j in range(1, k + 1):
-        np.maximum(out, padded[k + j : k + j + n], out=out)
-        np.maximum(out, padded[k - j : k - j + n], out=out)
-    return out
+    return bridged_heights(height, dx, shoe_pitch)
 
 
 def with_track_tension(vehicle: Vehicle, track: Track) -> Vehicle:

@@ -27,7 +27,7 @@ from tracksusp.errors import DesignError, check_nonnegative, check_positive
 from tracksusp.road.measured import MeasuredProfile
 from tracksusp.road.profile import Profile
 
-__all__ = ["envelope_heights", "wheel_envelope", "DEFAULT_ENVELOPE_STEP"]
+__all__ = ["envelope_heights", "bridged_heights", "wheel_envelope", "DEFAULT_ENVELOPE_STEP"]
 
 #: Grid step (m) on which :func:`wheel_envelope` samples a profile unless told otherwise.
 DEFAULT_ENVELOPE_STEP = 0.01
@@ -72,11 +72,44 @@ def envelope_heights(height, dx: float, radius: float) -> np.ndarray:
     return out
 
 
+def bridged_heights(height, dx: float, shoe_pitch: float) -> np.ndarray:
+    """Road under a track's shoes: the running maximum of ``height`` over a shoe of
+    ``shoe_pitch`` (:func:`tracksusp.track.shoe_bridging`, which calls this).
+
+    Parameters
+    ----------
+    height : array_like, shape (n,)
+        Profile on a uniform grid of step ``dx`` (m).
+    dx : float
+        Grid step (m).
+    shoe_pitch : float
+        Shoe length p (m); 0 returns the heights.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        ``max over |ξ − x| ≤ p/2 of h(ξ)`` (ends held).
+    """
+    h = np.asarray(height, dtype=float)
+    dx = check_positive("dx", dx, "m")
+    k = int(math.floor(0.5 * check_nonnegative("shoe_pitch", shoe_pitch, "m") / dx + 1e-12))
+    if k == 0:
+        return h.copy()
+    padded = np.concatenate([np.full(k, h[0]), h, np.full(k, h[-1])])
+    out = h.copy()
+    n = h.size
+    for j in range(1, k + 1):
+        np.maximum(out, padded[k + j : k + j + n], out=out)
+        np.maximum(out, padded[k - j : k - j + n], out=out)
+    return out
+
+
 def wheel_envelope(
     profile: Profile,
     radius: float,
     extent: tuple[float, float] | None = None,
     dx: float | None = None,
+    shoe_pitch: float = 0.0,
 ) -> Profile:
     """The envelope of ``profile`` for a wheel of ``radius``, as a measured profile.
 
@@ -92,6 +125,10 @@ def wheel_envelope(
     dx : float, optional
         Grid step (m); default :data:`DEFAULT_ENVELOPE_STEP`, or the profile's own grid step
         when that is finer (``grid_spacing`` of an ISO 8608 road).
+    shoe_pitch : float, optional
+        Track shoe length p (m): the sampled profile is first bridged by the shoes
+        (:func:`bridged_heights`, the running maximum over p), then enveloped.
+        0 (default): no bridging.
 
     Returns
     -------
@@ -100,7 +137,8 @@ def wheel_envelope(
         envelope, held flat beyond its ends.
     """
     radius = check_nonnegative("radius", radius, "m")
-    if radius == 0.0:
+    shoe_pitch = check_nonnegative("shoe_pitch", shoe_pitch, "m")
+    if radius == 0.0 and shoe_pitch == 0.0:
         return profile
     if extent is None:
         extent = profile.extent
@@ -118,14 +156,17 @@ def wheel_envelope(
     n = int(math.ceil((hi - lo) / dx)) + 1
     if n > 50_000_000:
         raise DesignError("dx", dx, f"a grid step giving at most 5e7 points over {hi - lo:g} m")
-    pad = int(math.ceil(radius / dx))
+    pad = int(math.ceil((radius + 0.5 * shoe_pitch) / dx)) + 1
     x = lo + dx * np.arange(-pad, n + pad)
     d0, d1 = profile.domain
     h = profile.height(np.clip(x, d0, d1))
+    if shoe_pitch > 0.0:
+        h = bridged_heights(h, dx, shoe_pitch)
     z = envelope_heights(h, dx, radius)
     return MeasuredProfile(
         x[pad : pad + n],
         z[pad : pad + n],
         outside="flat",
-        source=f"envelope of {type(profile).__name__}, wheel radius {radius:g} m, step {dx:g} m",
+        source=f"envelope of {type(profile).__name__}, wheel radius {radius:g} m, step {dx:g} m"
+        + (f", shoe pitch {shoe_pitch:g} m" if shoe_pitch > 0.0 else ""),
     )

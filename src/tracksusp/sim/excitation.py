@@ -12,8 +12,9 @@ import numpy as np
 from tracksusp.errors import DesignError
 from tracksusp.geometry import HullGeometry
 from tracksusp.road import Flat, Profile, TwoTrackRoad
+from tracksusp.road.envelope import wheel_envelope
 
-__all__ = ["road_profile", "road_name", "default_start"]
+__all__ = ["road_profile", "road_name", "default_start", "running_gear_road"]
 
 
 def road_profile(road):
@@ -58,3 +59,34 @@ def default_start(road, geo: HullGeometry, xs: np.ndarray) -> float:
     if math.isfinite(lo) and lo > x_min:
         return lo - x_min
     return 0.0
+
+
+def running_gear_road(road, radius: float, shoe_pitch: float, extent: tuple[float, float]):
+    """The road the wheel centres follow: each track's profile bridged by the track shoes
+    (running maximum over ``shoe_pitch``) and then enveloped by a wheel of ``radius``
+    (:func:`tracksusp.road.wheel_envelope`), computed once on the envelope grid over
+    ``extent``.
+
+    Parameters
+    ----------
+    road : Profile or TwoTrackRoad
+    radius : float
+        Road-wheel radius (m); 0: no envelope.
+    shoe_pitch : float
+        Track shoe length (m); 0: no bridging.
+    extent : (float, float)
+        Road positions the stations cover during the run (m).
+
+    Returns
+    -------
+    Profile or TwoTrackRoad
+        ``road`` itself when both are 0; otherwise measured profiles (one per track).
+    """
+    if radius == 0.0 and shoe_pitch == 0.0:
+        return road
+    if isinstance(road, TwoTrackRoad):
+        return TwoTrackRoad(
+            running_gear_road(road.left, radius, shoe_pitch, extent),
+            running_gear_road(road.right, radius, shoe_pitch, extent),
+        )
+    return wheel_envelope(road, radius, extent, shoe_pitch=shoe_pitch)

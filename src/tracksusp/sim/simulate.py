@@ -21,12 +21,13 @@ from tracksusp.errors import DesignError, check_choice, check_positive
 from tracksusp.geometry import hull_geometry
 from tracksusp.road import corner_excitation
 from tracksusp.signals import canonical
-from tracksusp.sim.excitation import default_start, road_name, road_profile
+from tracksusp.sim.excitation import default_start, road_name, road_profile, running_gear_road
 from tracksusp.sim.loop import ClosedLoop, check_finite_states
 from tracksusp.sim.plant import build_plant
 from tracksusp.sim.rk4 import DEFAULT_BLOCK
 from tracksusp.sim.runners import LinearRunner, NonlinearRunner, substeps
 from tracksusp.sim.trajectory import Trajectory
+from tracksusp.track import with_track_tension
 from tracksusp.vehicle import Vehicle
 
 __all__ = ["simulate", "closed_loop", "MODELS"]
@@ -57,6 +58,8 @@ def simulate(
     stop_stiffness: float | None = None,
     stop_progression: float | None = None,
     block: int = DEFAULT_BLOCK,
+    envelope: bool = False,
+    track: bool = False,
 ) -> Trajectory:
     """Drive ``vehicle`` over ``road`` at constant ``speed`` for ``duration`` seconds.
 
@@ -102,6 +105,18 @@ def simulate(
         Nonlinear-model options (:func:`tracksusp.sim.plant.build_plant`).
     block : int
         RK4 steps per compiled call (passive runs).
+    envelope : bool, default False
+        Drive every station on the wheel envelope of the road
+        (:func:`tracksusp.road.wheel_envelope` with ``vehicle.wheel_radius``; two-track roads
+        per track), computed once per run on the envelope grid over the stretch the stations
+        cover. Needs a positive ``vehicle.wheel_radius``. (A :class:`~tracksusp.road.HalfRound`
+        given a ``wheel_radius`` is already a wheel-centre path: do not envelope it twice.)
+    track : bool, default False
+        Model the track (:mod:`tracksusp.track`): the static belt tension and the runs'
+        geometric stiffness at the end stations (:func:`tracksusp.track.with_track_tension`)
+        and the bridging of the shoes (``vehicle.track.shoe_pitch``, a running maximum of the
+        profile over one shoe, taken on the envelope grid before the wheel envelope). Needs
+        ``vehicle.track``.
 
     Returns
     -------
@@ -164,6 +179,8 @@ def simulate(
         stop_stiffness=stop_stiffness,
         stop_progression=stop_progression,
         block=block,
+        envelope=envelope,
+        track=track,
     )
     if not run.passive:
         return run.loop(t_wall).run()
@@ -305,6 +322,8 @@ def _prepare(
     stop_stiffness,
     stop_progression,
     block,
+    envelope=False,
+    track=False,
 ) -> _Run:
     """Check the arguments of :func:`simulate` and build the runner at its initial state."""
     if not isinstance(vehicle, Vehicle):
@@ -335,6 +354,25 @@ def _prepare(
     geo = hull_geometry(vehicle, dofs)
     x0 = default_start(road_, geo, vehicle.x) if start is None else _finite("start", start)
     t = np.arange(N + 1) * dt
+    road_in = road_
+    radius = pitch = 0.0
+    if track:
+        if vehicle.track is None:
+            raise DesignError(
+                "track", track, f"a vehicle with a [vehicle.track] table ({vehicle.name} has none)"
+            )
+        pitch = float(vehicle.track.shoe_pitch)
+        vehicle = with_track_tension(vehicle, vehicle.track)
+    if envelope:
+        radius = float(vehicle.wheel_radius)
+        if not radius > 0.0:
+            raise DesignError(
+                "vehicle.wheel_radius", vehicle.wheel_radius, "a positive radius (m) for envelope"
+            )
+    if radius > 0.0 or pitch > 0.0:
+        xs = np.asarray(vehicle.x, dtype=float)
+        extent = (x0 + float(np.min(xs)), x0 + float(np.max(xs)) + V * N * dt)
+        road_ = running_gear_road(road_, radius, pitch, extent)
     W, WD = corner_excitation(road_, geo, vehicle.x, V, t, x0)
     actuator = None if passive else controller.actuator
 
@@ -368,12 +406,16 @@ def _prepare(
         "speed_kmh": V * 3.6,
         "duration": N * dt,
         "dt": dt,
-        "road": road_name(road_),
-        "road_repr": repr(road_),
+        "road": road_name(road_in),
+        "road_repr": repr(road_in),
         "road_start": x0,
         "dofs": dofs,
         "wheels": wheels,
         "controller": "passive" if passive else getattr(controller, "name", "controller"),
+        "envelope": bool(envelope),
+        "track": bool(track),
+        "wheel_radius": radius,
+        "shoe_pitch": pitch,
     }
     return _Run(
         runner, vehicle, road_, V, x0, controller, passive, runner.x_init(dev), N, m_ctrl, dt, meta
