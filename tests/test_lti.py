@@ -34,8 +34,12 @@ def test_default_model_signals(vehicle):
 @pytest.mark.parametrize("dofs", DOFS)
 @pytest.mark.parametrize("wheels", ["rigid", "unsprung"])
 def test_undamped_model_conserves_energy(vehicle, dofs, wheels):
-    """With D = 0, E = ½ pᵀK p + ½ ṗᵀM ṗ is invariant: Aᵀ P + P A = 0 for P = diag(K, M)."""
+    """With D = 0, E = ½ pᵀK p + ½ ṗᵀM ṗ is invariant: Aᵀ P + P A = 0 for P = diag(K, M)
+    (no dampers and no contact damping)."""
     v = with_damper(vehicle, 0.0)
+    v = dataclasses.replace(
+        v, stations=tuple(dataclasses.replace(s, contact_damping=0.0) for s in v.stations)
+    )
     hm = hull_matrices(v, dofs, wheels)
     np.testing.assert_allclose(hm.K, hm.K.T, atol=1e-9)
     np.testing.assert_allclose(hm.M, hm.M.T)
@@ -219,3 +223,22 @@ def test_bad_model_arguments(vehicle):
     )
     with pytest.raises(ValueError, match=r"stations\[1\].unsprung_mass"):
         hull_model(massless, wheels="unsprung")
+
+
+def test_contact_damping_dissipates_the_wheel_velocity_relative_to_the_road(vehicle):
+    """The unsprung model's damping matrix is the dampers' plus diag(2·c_t) on the wheel rows
+    (both sides lumped), positive semidefinite; its road-velocity input is c_t on the same
+    rows, so that a wheel moving with the road (ẏ = ẇ) feels no contact damping force."""
+    hm = hull_matrices(vehicle, wheels="unsprung")
+    hm0 = hull_matrices(with_damper(vehicle, 0.0), wheels="unsprung")
+    nq = 2
+    ct = np.array([s.contact_damping for s in vehicle.stations])
+    np.testing.assert_allclose(np.diag(hm0.D)[nq:], 2 * ct)
+    np.testing.assert_allclose(hm.Bwd[nq:], np.diag(2 * ct))
+    assert np.all(hm.Bwd[:nq] == 0)
+    assert np.min(np.linalg.eigvalsh(hm.D)) > -1e-9 * np.max(np.abs(hm.D))
+    # wheels and road moving together at 1 m/s, hull still: contact damping force 0
+    v_road = np.ones(len(ct))
+    pdot = np.concatenate([np.zeros(nq), v_road])
+    f = -hm0.D @ pdot + hm0.Bwd @ v_road
+    np.testing.assert_allclose(f, 0.0, atol=1e-9)

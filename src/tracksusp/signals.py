@@ -20,6 +20,9 @@ name                         meaning                                            
 ``defl[i]``, ``defl_dot[i]`` suspension deflection (extension +) and its rate       m, m/s
 ``force[i]``                 dynamic suspension force on the hull per side           N
 ``contact[i]``               dynamic track-ground contact force per side             N
+                             (unsprung: ``k_t·(w − y) + c_t·(ẇ − ẏ)``)
+``s_spring[i]``              spring compression of a rigid wheel that may hang        m
+                             (nonlinear plant, from unloaded)
 ``force_total[i]``...        absolute forces (``contact_total[i]`` likewise)         N
 ``lift_off[i]``              1 while the wheel is off the ground                     1
 ``bump_stop[i]``             +1 on the bump stop, -1 on the rebound stop             1
@@ -70,7 +73,12 @@ _UNITS: list[tuple[re.Pattern, str]] = [
         (rf"^wdot{_SIDE}{_IDX}$", "m/s"),
         (rf"^defl{_SIDE}{_IDX}$", "m"),
         (rf"^defl_dot{_SIDE}{_IDX}$", "m/s"),
-        (rf"^(force|contact|force_total|contact_total|u|u_cmd){_SIDE}{_IDX}$", "N"),
+        (
+            rf"^(force|contact|force_total|contact_total|u|u_cmd|spring_force|damper_force"
+            rf"|stop_force|f_act){_SIDE}{_IDX}$",
+            "N",
+        ),
+        (rf"^s_spring{_SIDE}{_IDX}$", "m"),
         (rf"^(lift_off|bump_stop){_SIDE}{_IDX}$", "1"),
         (r"^acc_.+$", "m/s²"),
         (rf"^travel{_SIDE}({_IDX})?$", "1"),

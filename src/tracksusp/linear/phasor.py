@@ -8,7 +8,8 @@ route all evaluate their phasors here, from the cached
 The road ``w(x) = A·sin(2πx/λ)`` lies under the tracks; station i is at road position
 ``x_CG + x_i`` with ``x_CG = V·t``, so it sees ``A·sin(ωt + k·x_i)`` with ``k = 2π/λ`` (rad/m) and
 ``ω = k·V`` (rad/s): the wheelbase filter is the exact phase ``e^{j·k·x_i}`` per station, with no
-Padé approximation. Rigid-wheel models also take the road velocity ``ẇ_i = jω·w_i``.
+Padé approximation. Both wheel models also take the road velocity ``ẇ_i = jω·w_i`` (rigid
+wheels: through the dampers; unsprung wheels: through the contact damping).
 
 A *phasor* ``H`` of an output ``y`` is per unit road amplitude ``A`` with the phase referenced to
 the road under the CG: ``y(t) = A·|H|·sin(ωt + ∠H) = A·Im(H·e^{jωt})``.
@@ -26,10 +27,10 @@ defective ``A``), batched linear solves of the stacked ``(jωI − A)`` are used
 At an exact undamped resonance (``jω`` equal to a purely imaginary eigenvalue) the response is
 unbounded: the value returned there is non-finite (``inf``/``nan``) or, after rounding, huge
 (of the order of the response divided by machine epsilon) — never an exception. Modes
-that the chosen output cannot see (or the road cannot excite) to rounding precision — e.g. the
-exactly undamped wheel-hop combination of the M113's undamped stations 3 and 4 that leaves the
-hull still — are dropped, since their residue is rounding noise divided by a rounding-noise
-damping rate.
+that the chosen output cannot see (or the road cannot excite) to rounding precision — e.g. an
+exactly undamped wheel-hop combination of stations without damper and without contact damping
+that leaves the hull still — are dropped, since their residue is rounding noise divided by a
+rounding-noise damping rate.
 """
 
 from __future__ import annotations
@@ -91,7 +92,8 @@ class RoadPhasor:
     A : ndarray, shape (n, n)
         State matrix of the hull model.
     Bw, Bwd : ndarray, shape (n, n_corners)
-        Road height and road velocity input columns (``Bwd`` zero for unsprung wheels).
+        Road height and road velocity input columns (for unsprung wheels ``Bwd`` is the
+        contact damping).
     C, Dw, Dwd : ndarray
         Output rows (scaled), shapes (n_rows, n) and (n_rows, n_corners).
     x, tau : ndarray, shape (n_corners,)

@@ -326,7 +326,8 @@ def station_system(
 
     The station's road velocity is tied to its height (``ẇ = s·w``) and folded into the input
     and feedthrough matrices: ``H(s) = C(sI − A)⁻¹(B_w + A·B_ẇ) + (D_w + C·B_ẇ) + s·D_ẇ``, which
-    is proper only when ``D_ẇ = 0`` (displacements and velocities, or unsprung wheels).
+    is proper only when ``D_ẇ = 0`` (displacements and velocities; with unsprung wheels also
+    the hull accelerations, but not ``contact[i]`` when the station has contact damping).
 
     Parameters
     ----------
