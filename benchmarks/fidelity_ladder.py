@@ -16,9 +16,8 @@ it prints pitch r.m.s. (deg), the driver's vertical acceleration r.m.s. (m/s²) 
 power at the driver (W), with the first second left out on the random road and 4 s on the
 sine road (start transient). On the bump the design's road is already the wheel-centre path
 (``HalfRound(wheel_radius=0.305)``); rungs 5-6 drive the bare obstacle through the envelope
-instead (which should land near rung 4). A rigid wheel's touchdown after hanging is a force
-jump, integrated to first order by the fixed-step RK4: rung 3 is also shown at a 0.25 ms step
-on the bump (the default 1 ms step is ~3 % low there).
+instead (which should land near rung 4). Rung 3 is also shown at a 0.25 ms step on the bump
+(a check of the default 1 ms step through the touchdowns of hanging wheels).
 
 Run: ``python benchmarks/fidelity_ladder.py``.
 """

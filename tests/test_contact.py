@@ -178,15 +178,16 @@ def test_hanging_wheel_is_the_light_wheel_limit(vehicle, case):
     design's bump at 20 km/h, pitch r.m.s. and peak. Tolerance: the light-wheel results
     converge linearly in the mass (successive differences halve, checked), so the 1 kg run
     is within one difference (< 0.1 %) of the massless limit; with the contact compliance
-    C/k_t = 0.13 % and the rigid run's RK4 error (a touchdown is a force jump, first order in
-    the step: the bump is run at 0.25 ms, measured 0.1 %), the hanging-wheel law lands within
-    the issue's 1 %. The former clipped-force law misses by more than 3 % on both roads
-    (measured: sine r.m.s. 4.6 %, bump peak 12.5 %), so the tolerance discriminates."""
+    C/k_t = 0.13 %, the touchdown ramp (HANG_RAMP, ~1 ms) and the rigid run's RK4 error at
+    its default 1 ms step (1e-4 on the bump, step-converged), the hanging-wheel law lands well
+    within the issue's 1 % (measured: sine 0.18 % r.m.s., 0.16 % peak; bump 0.05 %, 0.15 %).
+    The former clipped-force law misses by more than 3 % on both roads (measured: sine r.m.s.
+    4.6 %, bump peak 12.5 %), so the tolerance discriminates."""
     v = vehicle
     if case == "sine":
         road, V, T, settle, step = SineRoad(0.1, 8.0), _resonance_speed(v, 8.0), 12.0, 4.0, None
     else:
-        road, V, T, settle, step = v.extras["roads"]["bump"].road, 20 / 3.6, 8.0, 0.0, 2.5e-4
+        road, V, T, settle, step = v.extras["roads"]["bump"].road, 20 / 3.6, 8.0, 0.0, None
     light = {
         m: _pitch(
             tracksusp.simulate(_light(v, m), road, V, T, "nonlinear", wheels="unsprung", step=5e-5),

@@ -20,7 +20,10 @@ corners, multiplicities, signal suffixes), with what the paper's analytic model 
   drift correction), lifted (``s > s_road +`` :data:`HANG_GAP`) the station carries no force
   and ``ṡ = ṡ_free(s)``, the rate at which the damper balances the spring, stop and actuator
   forces (``F(s, ṡ_free) = 0``; the inverse of the piecewise-linear compression/rebound law,
-  or of the damper table). Contact resumes when the road comes back up to the hanging wheel.
+  or of the damper table). Contact resumes when the road comes back up to the hanging wheel;
+  the force of a massless wheel would then jump (an error of first order in the step for the
+  fixed-step RK4), so it comes in over the last ``HANG_RAMP × closing speed`` of the gap
+  (:data:`HANG_RAMP`, about one step; once in contact the law is exact).
   A station without damper relaxes instantly (its massless wheel hangs at the spring's
   zero-force position), so there ``s`` just follows the road and the clipped force is
   already exact. ``lift_off="clip"`` is the former law (force ``max(0, F(s_road, ṡ_road))``
@@ -80,6 +83,7 @@ __all__ = [
     "GEOMETRIES",
     "LIFT_OFF_LAWS",
     "HANG_TAU",
+    "HANG_RAMP",
     "StaticEquilibrium",
     "NonlinearPlant",
     "build_plant",
@@ -96,6 +100,10 @@ _FAR = 1.0e6
 HANG_TAU = 4.0e-3
 #: A rigid wheel counts as lifted when its spring compression exceeds the road's by this (m).
 HANG_GAP = 1.0e-6
+#: Touchdown ramp of a hanging wheel (s): the massless wheel's force would jump when the road
+#: meets it (an O(h) error for fixed-step RK4); it comes in instead over the last
+#: ``HANG_RAMP × closing speed`` of the gap, about one default RK4 step.
+HANG_RAMP = 1.0e-3
 #: Wheel-ground contact laws of the rigid-wheel plant (``lift_off`` of :func:`build_plant`).
 LIFT_OFF_LAWS = ("hanging", "clip")
 
@@ -307,6 +315,7 @@ class NonlinearPlant:
             ]
             tau_h = P.add("hang_tau", HANG_TAU)
             gap_h = P.add("hang_gap", HANG_GAP)
+            ramp_h = P.add("hang_ramp", HANG_RAMP)
         if self.bump_stops:
             s_j = P.add("s_jounce", np.full(nc, _FAR))
             s_r = P.add("s_rebound", np.full(nc, -_FAR))
@@ -404,10 +413,17 @@ class NonlinearPlant:
                     v_free = -MonotoneTable.expression(g_c, inverse_p[c], inv.n)
                 hanging = sh[c] > s[c] + gap_h
                 v_contact = ca.fmax(sd[c] + (s[c] - sh[c]) / tau_h, v_free)
-                rate = ca.if_else(hanging, v_free, v_contact)
+                # touchdown: the force comes in over the last b of the closing gap,
+                # b = (road's closing speed)·HANG_RAMP (a smoothstep in the gap; exactly 1 once
+                # in contact, so the contact law itself is untouched)
+                band = gap_h + ramp_h * ca.fmax(sd[c] - v_free, 0.0)
+                u_c = ca.fmin(ca.fmax((s[c] + gap_h + band - sh[c]) / band, 0.0), 1.0)
+                sigma = u_c * u_c * (3.0 - 2.0 * u_c)
+                rate = sigma * v_contact + (1.0 - sigma) * v_free
                 hang_parts.append(rate)
-                lift_h.append(ca.if_else(hanging, 1.0, ca.if_else(F_unit[c] > 0, 0.0, 1.0)))
-                f_eff.append(ca.if_else(hanging, 0.0, F_unit[c]))
+                # lifted: hanging clear of the road (no force); touching down counts as contact
+                lift_h.append(ca.if_else(u_c <= 0.0, 1.0, ca.if_else(F_unit[c] > 0, 0.0, 1.0)))
+                f_eff.append(sigma * F_unit[c])
                 s_out.append(ca.if_else(hanging, sh[c], s[c]))
                 sd_out.append(ca.if_else(hanging, rate, sd[c]))
             F_hull = ca.fmax(ca.vertcat(*f_eff), 0.0)
