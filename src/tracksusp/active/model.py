@@ -34,7 +34,7 @@ import scipy.linalg
 
 from tracksusp.active.base import ActuatorSpec
 from tracksusp.errors import DesignError, check_positive
-from tracksusp.lti import hull_model
+from tracksusp.lti import hull_matrices, hull_model
 from tracksusp.vehicle import Vehicle
 
 __all__ = ["DesignModel", "design_model", "design_vehicle", "foh_discretise"]
@@ -268,8 +268,6 @@ def design_model(
     # w ramps from w_k to w_{k+1}; wdot is the ramp's slope (constant over the interval)
     E0 = G1 @ Bw - (G2 @ Bw) / dt - (G1 @ Bwd) / dt
     E1 = (G2 @ Bw) / dt + (G1 @ Bwd) / dt
-    from tracksusp.lti import hull_matrices
-
     hm = hull_matrices(dv, dofs, wheels, actuators=actuator.stations)
     geo = hm.geometry
     corner_x = np.asarray(dv.x)[geo.station]
