@@ -76,15 +76,20 @@ def test_jacobian_equals_lti_matrices(sym_damper_m113, dofs, wheels):
 
 
 def _check_hanging_block(plant, A, n):
-    """Rigid wheels carry one spring-compression state per corner (the hanging-wheel law).
+    """Rigid wheels carry one spring-compression state per damped corner (hanging wheels).
     In contact the hull does not see it (the station force is the road's), and it relaxes onto
     the road compression with the drift time constant: ds/dt = ṡ_road + (s_road − s)/τ."""
     if plant.wheels != "rigid":
         assert plant.n_x == n
         return
-    assert plant.n_x == n + plant.n_corners
+    damped = [
+        c
+        for c in range(plant.n_corners)
+        if plant.vehicle.stations[plant.geometry_.station[c]].damper
+    ]
+    assert plant.hang_corners == tuple(damped) and plant.n_x == n + len(damped)
     assert np.all(A[:n, n:] == 0)
-    np.testing.assert_allclose(A[n:, n:], -np.eye(plant.n_corners) / HANG_TAU, rtol=1e-12)
+    np.testing.assert_allclose(A[n:, n:], -np.eye(len(damped)) / HANG_TAU, rtol=1e-12)
 
 
 @pytest.mark.parametrize("dofs", DOFS)

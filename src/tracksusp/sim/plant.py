@@ -15,7 +15,8 @@ corners, multiplicities, signal suffixes), with what the paper's analytic model 
   light wheel): in contact a station's force on the hull is ``max(0, F)`` with ``F`` the spring
   + damper + stop + actuator force at the road's compression ``s_road = w − Δ`` (static preload
   included: a road wheel cannot pull the hull down). Each corner has one extra state, the
-  spring compression ``s`` of its possibly hanging wheel (``s_spring[i]``, m from unloaded):
+  spring compression ``s`` of its possibly hanging wheel (``s_spring[i]``, m from unloaded;
+  only at corners with a damper, see below):
   in contact ``ṡ = max(ṡ_road + (s_road − s)/τ, ṡ_free(s))`` (τ = :data:`HANG_TAU`, the
   drift correction), lifted (``s > s_road +`` :data:`HANG_GAP`) the station carries no force
   and ``ṡ = ṡ_free(s)``, the rate at which the damper balances the spring, stop and actuator
@@ -25,8 +26,8 @@ corners, multiplicities, signal suffixes), with what the paper's analytic model 
   fixed-step RK4), so it comes in over the last ``HANG_RAMP × closing speed`` of the gap
   (:data:`HANG_RAMP`, about one step; once in contact the law is exact).
   A station without damper relaxes instantly (its massless wheel hangs at the spring's
-  zero-force position), so there ``s`` just follows the road and the clipped force is
-  already exact. ``lift_off="clip"`` is the former law (force ``max(0, F(s_road, ṡ_road))``
+  zero-force position), so there the clipped force is already exact and no state is
+  needed. ``lift_off="clip"`` is the former law (force ``max(0, F(s_road, ṡ_road))``
   with no hanging state: after lift-off the road keeps driving the damper). Unsprung wheels:
   one-sided Kelvin–Voigt contact, ``N = max(0, k_t·δ + c_t·δ̇)`` while ``δ = w − y > 0``,
   else 0;
@@ -243,7 +244,14 @@ class NonlinearPlant:
         self.has_lag = actuator is not None and actuator.time_constant > 0.0
         self.n_lag = self.n_u if self.has_lag else 0
         self.hanging = rigid and self.lift_off_law == "hanging"
-        self.n_hang = nc if self.hanging else 0
+        # one hanging state per corner WITH a damper (without one the wheel relaxes instantly
+        # and the clipped force is exact: no state needed)
+        self.hang_corners = (
+            tuple(c for c in range(nc) if vehicle.stations[geo.station[c]].damper is not None)
+            if self.hanging
+            else ()
+        )
+        self.n_hang = len(self.hang_corners)
         self.n_x = 2 * self.n_p + self.n_lag + self.n_hang
         coords = geo.coords + (() if rigid else tuple(f"y{s}" for s in geo.suffix))
         self.coords = coords
@@ -251,7 +259,7 @@ class NonlinearPlant:
             coords
             + tuple(dot_name(c) for c in coords)
             + tuple(f"f_act{geo.suffix[c]}" for c in self.actuated[: self.n_lag])
-            + tuple(f"s_spring{geo.suffix[c]}" for c in range(self.n_hang))
+            + tuple(f"s_spring{geo.suffix[c]}" for c in self.hang_corners)
         )
         self.suffix = geo.suffix
 
@@ -281,7 +289,11 @@ class NonlinearPlant:
         self.static = self._solve_static()
         self._set_static(self.static)
         self.x_static = np.concatenate(
-            [self.static.q, np.zeros(self.n_p + self.n_lag), self.static.compression[: self.n_hang]]
+            [
+                self.static.q,
+                np.zeros(self.n_p + self.n_lag),
+                self.static.compression[list(self.hang_corners)],
+            ]
         )
 
     # ------------------------------------------------------------------------------------
@@ -393,13 +405,13 @@ class NonlinearPlant:
         Fs, Fd, Fst, Fa = (ca.vertcat(*v) for v in (f_spring, f_damp, f_stop, f_act))
         F_unit = Fs + Fd + Fst + Fa
         if self.hanging:
-            # spring compression of the possibly hanging wheel (one state per corner)
-            sh = x[2 * n_p + self.n_lag :]
+            # spring compression of the possibly hanging wheel (one state per damped corner)
+            x_h = x[2 * n_p + self.n_lag :]
+            sh = {c: x_h[j] for j, c in enumerate(self.hang_corners)}
             hang_parts, f_eff, lift_h, s_out, sd_out = [], [], [], [], []
             stops = (s_j, s_r, k_stop, p_ref) if self.bump_stops else None
             for c in range(nc):
-                if self._dampers[c] is None:  # no damper: relaxes instantly, follows the road
-                    hang_parts.append(sd[c] + (s[c] - sh[c]) / tau_h)
+                if c not in sh:  # no damper: relaxes instantly, the clipped force is exact
                     lift_h.append(ca.if_else(F_unit[c] > 0, 0.0, 1.0))
                     f_eff.append(F_unit[c])
                     s_out.append(s[c])
@@ -514,8 +526,8 @@ class NonlinearPlant:
         for j, c in enumerate(self.actuated):
             put(f"u{sfx[c]}", act_force[j])
         if self.hanging:
-            for c in range(nc):
-                put(f"s_spring{sfx[c]}", x[2 * n_p + self.n_lag + c])
+            for j, c in enumerate(self.hang_corners):
+                put(f"s_spring{sfx[c]}", x[2 * n_p + self.n_lag + j])
         for k, cp in enumerate(veh.crew):
             cx, cy, cz = crew[3 * k], crew[3 * k + 1], crew[3 * k + 2]
             if self.geometry == "exact":
@@ -649,7 +661,8 @@ class NonlinearPlant:
             return x
         w0, wd0, u0 = self._zero_inputs()
         s_road = np.asarray(self._static_fun(x, w, wd0, u0, self.p)[3]).ravel()
-        x[-self.n_hang :] = s_road + (x[-self.n_hang :] - self.static.compression)
+        hc = list(self.hang_corners)
+        x[-self.n_hang :] = s_road[hc] + (x[-self.n_hang :] - self.static.compression[hc])
         return x
 
     def evaluate(self, x, w=None, wdot=None, u=None) -> dict[str, np.ndarray]:
