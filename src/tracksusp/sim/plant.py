@@ -325,7 +325,19 @@ class NonlinearPlant:
                 None if t is None else P.add(f"damper_inverse{c}", t.parameters())
                 for c, t in enumerate(self._damper_inverses)
             ]
-            tau_h = P.add("hang_tau", HANG_TAU)
+            inv_tau_h = P.add("hang_rate", 1.0 / HANG_TAU)
+            # reciprocal damper rates of the hanging-wheel relaxation (0 without a damper)
+            inv_mu1 = P.add(
+                "inv_mu1",
+                [
+                    0.0 if d is None or d.compression <= 0 else 1 / d.compression
+                    for d in self._dampers
+                ],
+            )
+            inv_mu2 = P.add(
+                "inv_mu2",
+                [0.0 if d is None or d.rebound <= 0 else 1 / d.rebound for d in self._dampers],
+            )
             gap_h = P.add("hang_gap", HANG_GAP)
             ramp_h = P.add("hang_ramp", HANG_RAMP)
         if self.bump_stops:
@@ -420,11 +432,11 @@ class NonlinearPlant:
                 g_c = self._free_force(c, sh[c], spring_p, C, stops, f_act[c])
                 inv = self._damper_inverses[c]
                 if inv is None:
-                    v_free = ca.if_else(-g_c >= 0, -g_c / mu1[c], -g_c / mu2[c])
+                    v_free = -g_c * ca.if_else(g_c <= 0, inv_mu1[c], inv_mu2[c])
                 else:  # Fd(v) = −T(−v) = −g  →  v = −T⁻¹(g)
                     v_free = -MonotoneTable.expression(g_c, inverse_p[c], inv.n)
                 hanging = sh[c] > s[c] + gap_h
-                v_contact = ca.fmax(sd[c] + (s[c] - sh[c]) / tau_h, v_free)
+                v_contact = ca.fmax(sd[c] + (s[c] - sh[c]) * inv_tau_h, v_free)
                 # touchdown: the force comes in over the last b of the closing gap,
                 # b = (road's closing speed)·HANG_RAMP (a smoothstep in the gap; exactly 1 once
                 # in contact, so the contact law itself is untouched)
@@ -441,7 +453,11 @@ class NonlinearPlant:
             F_hull = ca.fmax(ca.vertcat(*f_eff), 0.0)
             s_defl, sd_defl = ca.vertcat(*s_out), ca.vertcat(*sd_out)
             # element forces reported at the wheel's own compression (equal in contact)
-            Fs, Fd, Fst = (ca.vertcat(*v) for v in elements(s_defl, sd_defl))
+            Fs2, Fd2, Fst2 = elements(s_defl, sd_defl)
+            Fs, Fd, Fst = (
+                ca.vertcat(*[new[c] if c in sh else old[c] for c in range(nc)])
+                for new, old in ((Fs2, f_spring), (Fd2, f_damp), (Fst2, f_stop))
+            )
             contact = F_hull
             lifted = ca.vertcat(*lift_h)
             s_dot_hang = ca.vertcat(*hang_parts)
