@@ -52,7 +52,10 @@ class Trajectory:
     def __init__(self, t, names: Iterable[str], data, meta: Mapping[str, Any] | None = None):
         self.t = np.asarray(t, dtype=float)
         self._names = tuple(names)
-        self._data = np.ascontiguousarray(data, dtype=float)
+        # kept in the order given (the compiled outputs are Fortran-ordered: no full copy);
+        # each signal is made contiguous on first access
+        self._data = np.asarray(data, dtype=float)
+        self._rows: dict[int, np.ndarray] = {}
         if self._data.shape != (len(self._names), self.t.size):
             raise DesignError(
                 "data", self._data.shape, f"shape ({len(self._names)}, {self.t.size})"
@@ -79,10 +82,13 @@ class Trajectory:
 
     def __getitem__(self, name: str) -> np.ndarray:
         """The signal ``name`` (or an alias such as ``"pitch"``), shape (n_t,), read-only."""
-        row = self._data[self._index[self._resolve(name)]]
-        view = row.view()
-        view.flags.writeable = False
-        return view
+        i = self._index[self._resolve(name)]
+        row = self._rows.get(i)
+        if row is None:
+            row = np.ascontiguousarray(self._data[i]).view()
+            row.flags.writeable = False
+            self._rows[i] = row
+        return row
 
     def __contains__(self, name: object) -> bool:
         try:
