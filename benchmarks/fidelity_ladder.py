@@ -29,6 +29,7 @@ import dataclasses
 import numpy as np
 
 import tracksusp
+from tracksusp.design import m113_design
 from tracksusp.linear.phasor import road_phasors
 from tracksusp.ride.drive import ride_metrics
 from tracksusp.road import SineRoad
@@ -52,8 +53,9 @@ RUNGS = [
 
 
 def main() -> None:
-    v = tracksusp.m113()
-    roads = v.extras["roads"]
+    design = m113_design()
+    v = design.vehicle
+    roads = design.roads
     v_res = resonance_speed(v, 8.0)
     bump = roads["bump"].road
     cases = [

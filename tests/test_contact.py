@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import tracksusp
-from tracksusp.design import bundled_designs, load_design
+from tracksusp.design import bundled_designs, load_design, m113_design
 from tracksusp.linear.model import linear_model
 from tracksusp.linear.phasor import road_phasors
 from tracksusp.ride.drive import ride_metrics
@@ -43,7 +43,7 @@ def test_no_mode_of_a_bundled_design_below_five_percent_damping(name, wheels, do
     has ζ = −Re λ/|λ| >= 0.05 (issue 11). Measured minimum: 0.077 (m113_chrono unsprung, 1.6 Hz);
     the M113 family's wheel hop has ζ ≈ 0.09 from c_t = 0.2·sqrt(k_t·m_w); the rigid-wheel
     M113 (the paper's design) has ζ >= 0.35 in every mode."""
-    zeta, f = _min_damping_ratio(load_design(name), dofs, wheels)
+    zeta, f = _min_damping_ratio(load_design(name).vehicle, dofs, wheels)
     assert zeta >= 0.05, f"{name}: ζ = {zeta:.4f} at {f:.2f} Hz"
 
 
@@ -187,7 +187,7 @@ def test_hanging_wheel_is_the_light_wheel_limit(vehicle, case):
     if case == "sine":
         road, V, T, settle, step = SineRoad(0.1, 8.0), _resonance_speed(v, 8.0), 12.0, 4.0, None
     else:
-        road, V, T, settle, step = v.extras["roads"]["bump"].road, 20 / 3.6, 8.0, 0.0, None
+        road, V, T, settle, step = m113_design().roads["bump"].road, 20 / 3.6, 8.0, 0.0, None
     light = {
         m: _pitch(
             tracksusp.simulate(_light(v, m), road, V, T, "nonlinear", wheels="unsprung", step=5e-5),

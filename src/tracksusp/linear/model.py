@@ -11,7 +11,7 @@ phasors, transmissibility, speed bands, maps, the spectral ride route) takes or 
 :class:`LinearModel`, so one chart makes one eigen-decomposition (:data:`EIGEN_DECOMPOSITIONS`
 counts them; tests/test_linear_model.py checks it).
 
-Vehicles are frozen dataclasses, hashable by value (``extras`` excluded), so the cache key is
+Vehicles are frozen dataclasses, hashable by value, so the cache key is
 the vehicle itself: a changed vehicle is a new model.
 """
 
