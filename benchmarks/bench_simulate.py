@@ -152,8 +152,11 @@ def main(argv=None):
 
     # -- accuracy and the scipy alternative on the first T seconds -------------------------
     T = args.ivp_seconds
-    ref = tracksusp.simulate(v, road, SPEED, T, "nonlinear", step=1.25e-4)
-    ours = tracksusp.simulate(v, road, SPEED, T, "nonlinear")
+    # the Python RHS implements the clipped lift-off law (a lifted wheel's force max(0, F));
+    # compare like with like: our plant with lift_off="clip" (the default hanging wheels add a
+    # state per corner that a plain RHS does not have)
+    ref = tracksusp.simulate(v, road, SPEED, T, "nonlinear", step=1.25e-4, lift_off="clip")
+    ours = tracksusp.simulate(v, road, SPEED, T, "nonlinear", lift_off="clip")
     scale = np.max(np.abs(ref["pitch"]))
     err_ours = float(np.max(np.abs(ours["pitch"] - ref["pitch"])) / scale)
     start = ref.meta["road_start"]
