@@ -318,12 +318,23 @@ def test_ride_limited_speeds_follow_linearity_across_classes(vehicle):
 
 def test_ride_limited_speed_edges(vehicle):
     from tracksusp.study import Criterion, ride_limited_speed
+    from tracksusp.study.ride_speed import frequency_domain_evaluator
+    from tracksusp.study.roads import as_sweep_road
 
-    assert (
-        ride_limited_speed(vehicle, "A", Criterion("absorbed_power", 6.0)).status == "not_reached"
-    )
+    spectral_ride_metrics = frequency_domain_evaluator()  # the default evaluator, n = 600
+
+    # not reached: null speed with the searched range; the 6 W power on class A stays below
+    # 6 W even at the top of the range (checked independently at 30 m/s)
+    a = ride_limited_speed(vehicle, "A", Criterion("absorbed_power", 6.0))
+    assert a.status == "not_reached" and a.speed is None and a.speed_kmh is None
+    assert a.speed_range == (0.5, 30.0) and a.describe() == "> 108"
+    top = spectral_ride_metrics(vehicle, as_sweep_road("A"), 30.0)["absorbed_power_driver"]
+    assert top < 6.0 and a.value >= top - 1e-12 * top
+    # exceeded: a_w on class H is above 0.315 m/s² already at the lowest speed
     r = ride_limited_speed(vehicle, "H", Criterion("aw", 0.315))
-    assert r.status == "exceeded" and r.speed == 0.0
+    assert r.status == "exceeded" and r.speed is None and r.describe() == "< 1.8"
+    low = spectral_ride_metrics(vehicle, as_sweep_road("H"), 0.5)["aw_driver"]
+    assert low >= 0.315 and r.value == pytest.approx(low, rel=1e-12)
     with pytest.raises(DesignError, match="criterion"):
         ride_limited_speed(vehicle, "C", "xyz=1")
 

@@ -16,7 +16,17 @@ from tracksusp import __version__
 from tracksusp.errors import DesignError, NumericalError
 
 #: Subcommand modules under ``tracksusp.commands``, in help order.
-COMMANDS = ["info", "response", "chart", "simulate", "sweep", "ride_speed", "compare", "report"]
+COMMANDS = [
+    "info",
+    "response",
+    "chart",
+    "simulate",
+    "sweep",
+    "ride_speed",
+    "nrmm",
+    "compare",
+    "report",
+]
 
 EPILOG = """examples:
   tracksusp info                          natural frequencies of the bundled M113

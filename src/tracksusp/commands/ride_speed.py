@@ -74,6 +74,7 @@ def run(args) -> int:
         vmax = settings.get("max_speed", 30.0)
     table = ride_speed_table(designs, classes, criteria, speed_range=(0.5, vmax))
     out = {"speed_range_kmh": [1.8, 3.6 * vmax], "rows": table.to_dict("records")}
+    # rows: speed and speed_kmh null unless status == "found" (then see speed_min/max_kmh)
     if args.verify:
         out["verify"] = _verify(designs, table)
     if args.csv:
@@ -90,17 +91,19 @@ def run(args) -> int:
         print(
             f"{name}: ride-limited speed (km/h) on ISO 8608 roads (frequency-domain route, linear model)"
         )
-        piv = sub.pivot_table(
-            index="road_class", columns="criterion", values="speed_kmh", sort=False
-        )
-        piv = piv[[c.label for c in criteria]]
-        text = piv.map(
-            lambda s: (
-                f"> {3.6 * vmax:.0f}"
-                if not math.isfinite(s)
-                else ("< 1.8" if s == 0 else f"{s:.1f}")
-            )
-        )
+        shown = sub.assign(
+            speed_text=[
+                f"{sp:.1f}" if st == "found" else f"> {hi:g}" if st == "not_reached" else f"< {lo:g}"
+                for st, sp, lo, hi in zip(
+                    sub["status"], sub["speed_kmh"], sub["speed_min_kmh"], sub["speed_max_kmh"],
+                    strict=True,
+                )
+            ]
+        )  # fmt: skip
+        text = shown.pivot_table(
+            index="road_class", columns="criterion", values="speed_text", aggfunc="first",
+            sort=False,
+        )[[c.label for c in criteria]]  # fmt: skip
         print(text.to_string())
         print()
     if "verify" in out:

@@ -26,7 +26,7 @@ from scipy.optimize import brentq
 
 from tracksusp.errors import DesignError, check_positive
 
-__all__ = ["SpeedLimit", "first_crossing", "STATUSES"]
+__all__ = ["SpeedLimit", "first_crossing", "crossing_grid", "STATUSES"]
 
 STATUSES = ("found", "exceeded", "not_reached")
 
@@ -74,6 +74,22 @@ class SpeedLimit:
         return f"> {k * hi:.3g}"
 
 
+def crossing_grid(speed_range: tuple[float, float], n_grid: int = 16) -> np.ndarray:
+    """The grid speeds (m/s) on which :func:`first_crossing` brackets the first crossing.
+
+    ``n_grid`` log-spaced speeds from ``v_min`` to ``v_max`` inclusive. A caller that wants to
+    evaluate them in parallel (they are independent) evaluates this grid first and passes the
+    values to :func:`first_crossing` as ``known``: the search and its answer are unchanged.
+    """
+    lo, hi = (check_positive("speed_range", s, "m/s") for s in speed_range)
+    if not lo < hi:
+        raise DesignError("speed_range", speed_range, "(v_min, v_max) with v_min < v_max (m/s)")
+    n_grid = int(n_grid)
+    if n_grid < 2:
+        raise DesignError("n_grid", n_grid, "at least 2 grid speeds")
+    return np.geomspace(lo, hi, n_grid)
+
+
 def first_crossing(
     metric: Callable[[float], float],
     limit: float,
@@ -81,6 +97,7 @@ def first_crossing(
     *,
     n_grid: int = 16,
     xtol: float = 1e-3,
+    known: dict[float, float] | None = None,
 ) -> SpeedLimit:
     """Lowest speed in ``speed_range`` at which ``metric(speed)`` reaches ``limit``.
 
@@ -98,6 +115,10 @@ def first_crossing(
         metrics).
     xtol : float
         Speed tolerance of the root (m/s), > 0.
+    known : dict of float to float, optional
+        Metric values already evaluated (speed in m/s -> value), e.g. the grid of
+        :func:`crossing_grid` evaluated in parallel; looked up instead of calling ``metric``
+        (they do not count as evaluations).
 
     Returns
     -------
@@ -109,20 +130,22 @@ def first_crossing(
     xtol = check_positive("xtol", xtol, "m/s")
     if not math.isfinite(limit):
         raise DesignError("limit", limit, "a finite limit")
-    n_grid = int(n_grid)
-    if n_grid < 2:
-        raise DesignError("n_grid", n_grid, "at least 2 grid speeds")
+    grid = crossing_grid((lo, hi), n_grid)
+    known = dict(known or {})
     calls = 0
 
     def g(v: float) -> float:
         nonlocal calls
-        calls += 1
-        value = float(metric(float(v)))
+        v = float(v)
+        if v in known:
+            value = float(known[v])
+        else:
+            calls += 1
+            value = known[v] = float(metric(v))  # brentq asks again for the bracket ends
         if math.isnan(value):
             raise DesignError("metric", value, f"a number at {v:.6g} m/s (the metric gave NaN)")
         return value - limit
 
-    grid = np.geomspace(lo, hi, n_grid)
     prev_v, prev_g = float(grid[0]), g(grid[0])
     if prev_g >= 0:
         return SpeedLimit("exceeded", None, limit, prev_g + limit, (lo, hi), calls)

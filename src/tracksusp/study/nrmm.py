@@ -23,6 +23,7 @@ flat lead-in, so the start transient is over before the metric is taken.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import importlib.resources
 import math
@@ -41,7 +42,7 @@ from tracksusp.road.crg import CrgRoad
 from tracksusp.road.envelope import wheel_envelope
 from tracksusp.sim import simulate as _simulate
 from tracksusp.study.executors import run_map
-from tracksusp.study.limits import SpeedLimit, first_crossing
+from tracksusp.study.limits import SpeedLimit, crossing_grid, first_crossing
 from tracksusp.vehicle import GRAVITY, Vehicle
 
 __all__ = [
@@ -50,11 +51,14 @@ __all__ = [
     "SHOCK_FILTER_HZ",
     "NrmmCourse",
     "NrmmResult",
+    "RIDE_COLUMNS",
+    "SHOCK_COLUMNS",
     "terrain_courses",
     "default_terrain_folder",
     "ride_course_power",
     "obstacle_shock",
     "nrmm",
+    "nrmm_searches",
 ]
 
 #: The NRMM ride limit: 6 W absorbed power at the driver.
@@ -213,6 +217,14 @@ def obstacle_shock(
     return float(np.max(np.abs(acc)) / GRAVITY)
 
 
+#: Columns of :attr:`NrmmResult.ride`.
+RIDE_COLUMNS = ("course", "rms_m", "rms_in", "rms_mm", "status", "speed_kmh", "speed_min_kmh",
+                "speed_max_kmh", "evaluations", "power_w")  # fmt: skip
+#: Columns of :attr:`NrmmResult.shock`.
+SHOCK_COLUMNS = ("course", "height_m", "height_in", "height_mm", "status", "speed_kmh",
+                 "speed_min_kmh", "speed_max_kmh", "evaluations", "peak_g")  # fmt: skip
+
+
 @dataclass(frozen=True)
 class NrmmResult:
     """Ride- and shock-limited speeds of one vehicle on every course.
@@ -221,20 +233,47 @@ class NrmmResult:
     ----------
     vehicle : str
     ride : pandas.DataFrame
-        One row per ride course: ``course``, ``rms_m``, ``rms_in``, ``rms_mm``, ``status``,
-        ``speed_kmh`` (NaN unless found), ``power_w`` (at the limit, or the extreme seen),
-        ``range_kmh``, ``evaluations``.
+        One row per ride course (:data:`RIDE_COLUMNS`): ``course``, ``rms_m``, ``rms_in``,
+        ``rms_mm``, ``status`` (found / exceeded / not_reached), ``speed_kmh`` (NaN unless
+        found), ``speed_min_kmh`` and ``speed_max_kmh`` (the searched range), ``evaluations``
+        (drives), ``power_w`` (the limit when found, the power at the lowest speed when
+        exceeded, the largest seen on the grid when not reached).
     shock : pandas.DataFrame
-        One row per obstacle: ``course``, ``height_m``, ``height_in``, ``height_mm``,
-        ``status``, ``speed_kmh``, ``peak_g``, ``range_kmh``, ``evaluations``.
+        One row per obstacle (:data:`SHOCK_COLUMNS`): ``course``, ``height_m``,
+        ``height_in``, ``height_mm``, then as ``ride`` with ``peak_g`` for ``power_w``.
     model : str
         What the drives used ("nonlinear, unsprung wheels, wheel envelope r = 0.305 m").
+    speed_range_kmh : (float, float)
+        The searched speeds (km/h).
+    tol_kmh : float
+        Speed tolerance of the searches (km/h).
     """
 
     vehicle: str
     ride: pd.DataFrame
     shock: pd.DataFrame
     model: str
+    speed_range_kmh: tuple[float, float] = (2.0, 100.0)
+    tol_kmh: float = 0.25
+
+    def frame(self) -> pd.DataFrame:
+        """Both tables in one (CSV): ``test`` (ride / shock), ``course``, ``size_m`` (RMS
+        roughness or obstacle height), ``size_in``, ``size_mm``, ``criterion``, ``status``,
+        ``speed_kmh``, ``speed_min_kmh``, ``speed_max_kmh``, ``value`` (W or g),
+        ``evaluations``, ``model``."""
+        parts = []
+        for test, df, key, value, crit in (
+            ("ride", self.ride, "rms", "power_w", f"{RIDE_LIMIT_W:g} W absorbed power"),
+            ("shock", self.shock, "height", "peak_g", f"{SHOCK_LIMIT_G:g} g peak"),
+        ):
+            parts.append(pd.DataFrame({
+                "test": test, "course": df["course"], "size_m": df[f"{key}_m"],
+                "size_in": df[f"{key}_in"], "size_mm": df[f"{key}_mm"], "criterion": crit,
+                "status": df["status"], "speed_kmh": df["speed_kmh"],
+                "speed_min_kmh": df["speed_min_kmh"], "speed_max_kmh": df["speed_max_kmh"],
+                "value": df[value], "evaluations": df["evaluations"], "model": self.model,
+            }))  # fmt: skip
+        return pd.concat(parts, ignore_index=True)
 
     def to_dict(self) -> dict:
         """JSON-ready dict (``speed_kmh`` null when not found, with the searched range)."""
@@ -250,18 +289,110 @@ class NrmmResult:
             return out
 
         return {"vehicle": self.vehicle, "model": self.model, "ride_limit_w": RIDE_LIMIT_W,
-                "shock_limit_g": SHOCK_LIMIT_G, "ride": rows(self.ride), "shock": rows(self.shock)}  # fmt: skip
+                "shock_limit_g": SHOCK_LIMIT_G, "speed_range_kmh": list(self.speed_range_kmh),
+                "tol_kmh": self.tol_kmh, "ride": rows(self.ride), "shock": rows(self.shock)}  # fmt: skip
+
+
+def _metric(course: NrmmCourse):
+    return ride_course_power if course.kind == "ride" else obstacle_shock
+
+
+def _limit(course: NrmmCourse) -> float:
+    return RIDE_LIMIT_W if course.kind == "ride" else SHOCK_LIMIT_G
+
+
+def _drive_cost(vehicle: Vehicle, course: NrmmCourse, speed: float) -> float:
+    """Simulated time of one drive (s): what a drive costs, to order the work longest-first."""
+    a, b = course.section
+    span = float(vehicle.x.max() - vehicle.x.min())
+    return (b - a + span + LEAD_IN + 4.0) / speed
+
+
+def _evaluate(job) -> float:
+    """One drive: ``(vehicle, course, speed, options) -> metric`` (a picklable work item)."""
+    vehicle, course, speed, options = job
+    return _metric(course)(vehicle, course, speed, **options)
 
 
 def _search(job) -> SpeedLimit:
-    vehicle, course, speed_range, xtol, n_grid, options = job
-    if course.kind == "ride":
-        metric = functools.partial(ride_course_power, vehicle, course, **options)
-        limit = RIDE_LIMIT_W
-    else:
-        metric = functools.partial(obstacle_shock, vehicle, course, **options)
-        limit = SHOCK_LIMIT_G
-    return first_crossing(metric, limit, speed_range, n_grid=n_grid, xtol=xtol)
+    """One course's :func:`first_crossing`, its grid values given (a picklable work item)."""
+    vehicle, course, speed_range, xtol, n_grid, options, known = job
+    metric = functools.partial(_metric(course), vehicle, course, **options)
+    return first_crossing(
+        metric, _limit(course), speed_range, n_grid=n_grid, xtol=xtol, known=known
+    )
+
+
+def nrmm_searches(
+    vehicle: Vehicle,
+    courses: list[NrmmCourse],
+    speed_range: tuple[float, float],
+    xtol: float,
+    n_grid: int,
+    options: dict,
+    *,
+    executor: str | None = None,
+    workers: int | None = None,
+    parallel_grid: bool = True,
+) -> list[SpeedLimit]:
+    """:func:`first_crossing` of every course, the drives spread over the workers.
+
+    With ``parallel_grid`` (default) the searches run in two rounds: (1) every course's grid
+    speeds (:func:`~tracksusp.study.limits.crossing_grid`) as independent drives, the longest
+    (lowest-speed ride drives) first; (2) the root refinement of each course whose grid
+    brackets a crossing, one task per course, the costliest first. Each search is then
+    :func:`first_crossing` with its grid values ``known``: the same definition and the same
+    answer as a serial scan; the grid speeds above a course's first crossing (the cheap, fast
+    drives) are the only extra work. Without ``parallel_grid`` each course is one task (the
+    plain scan).
+
+    Returns
+    -------
+    list of SpeedLimit
+        In the order of ``courses``.
+    """
+    if not parallel_grid:
+        jobs = [(vehicle, c, speed_range, xtol, n_grid, options, None) for c in courses]
+        order = sorted(
+            range(len(jobs)), key=lambda i: -_drive_cost(vehicle, courses[i], speed_range[0])
+        )
+        out: list[SpeedLimit | None] = [None] * len(jobs)
+        for pos, res in run_map(_search, [jobs[i] for i in order], executor=executor,
+                                workers=workers, chunksize=1):  # fmt: skip
+            out[order[pos]] = res
+        return out  # type: ignore[return-value]
+    grid = crossing_grid(speed_range, n_grid)
+    drives = [(i, float(v)) for i in range(len(courses)) for v in grid]
+    drives.sort(key=lambda d: -_drive_cost(vehicle, courses[d[0]], d[1]))
+    items = [(vehicle, courses[i], v, options) for i, v in drives]
+    known: list[dict[float, float]] = [{} for _ in courses]
+    for pos, value in run_map(_evaluate, items, executor=executor, workers=workers, chunksize=1):
+        i, v = drives[pos]
+        known[i][v] = value
+    jobs = [
+        (vehicle, c, speed_range, xtol, n_grid, options, known[i]) for i, c in enumerate(courses)
+    ]
+    # which searches still need drives: those whose grid brackets a crossing
+    limits = [_limit(c) for c in courses]
+    pending = []
+    for i in range(len(courses)):
+        values = [known[i][float(v)] for v in grid]
+        above = [k for k, val in enumerate(values) if val >= limits[i]]
+        if above and above[0] > 0:
+            pending.append((i, float(grid[above[0]])))
+    out = [None] * len(courses)
+    for i in range(len(courses)):
+        if i not in {p for p, _ in pending}:
+            out[i] = _search(jobs[i])  # no drive: exceeded or not reached on the grid
+    pending.sort(key=lambda p: -_drive_cost(vehicle, courses[p[0]], p[1]))
+    for pos, res in run_map(_search, [jobs[i] for i, _ in pending], executor=executor,
+                            workers=workers, chunksize=1):  # fmt: skip
+        out[pending[pos][0]] = res
+    # count the grid drives too
+    return [
+        dataclasses.replace(r, evaluations=r.evaluations + len(k))
+        for r, k in zip(out, known, strict=True)
+    ]  # type: ignore[return-value]
 
 
 def nrmm(
@@ -275,6 +406,7 @@ def nrmm(
     envelope: bool = True,
     executor: str | None = None,
     workers: int | None = None,
+    parallel_grid: bool = True,
 ) -> NrmmResult:
     """The NRMM ride- and shock-limited speeds of ``vehicle`` on every course in ``terrain``.
 
@@ -294,7 +426,10 @@ def nrmm(
     envelope : bool
         Drive the wheels on the wheel envelope (radius ``vehicle.wheel_radius``).
     executor, workers
-        As :func:`tracksusp.study.executors.run_map` (one course per task).
+        As :func:`tracksusp.study.executors.run_map`.
+    parallel_grid : bool
+        Spread the grid drives of every course over the workers (see :func:`nrmm_searches`);
+        False runs one task per course (the plain scan; same answers).
 
     Returns
     -------
@@ -305,15 +440,15 @@ def nrmm(
     courses = terrain_courses(terrain)
     w = _wheels(vehicle, wheels)
     options = {"wheels": w, "envelope": envelope}
-    jobs = [(vehicle, c, (lo / 3.6, hi / 3.6), tol / 3.6, n_grid, options) for c in courses]
-    results: list[SpeedLimit | None] = [None] * len(jobs)
-    for pos, res in run_map(_search, jobs, executor=executor, workers=workers, chunksize=1):
-        results[pos] = res
+    results = nrmm_searches(
+        vehicle, courses, (lo / 3.6, hi / 3.6), tol / 3.6, n_grid, options,
+        executor=executor, workers=workers, parallel_grid=parallel_grid,
+    )  # fmt: skip
     ride_rows, shock_rows = [], []
     for c, r in zip(courses, results, strict=True):
-        base = {"course": c.name, "status": r.status,
+        base = {"status": r.status,
                 "speed_kmh": math.nan if r.speed is None else 3.6 * r.speed,
-                "range_kmh": f"{3.6 * r.speed_range[0]:g}-{3.6 * r.speed_range[1]:g}",
+                "speed_min_kmh": 3.6 * r.speed_range[0], "speed_max_kmh": 3.6 * r.speed_range[1],
                 "evaluations": r.evaluations}  # fmt: skip
         if c.kind == "ride":
             ride_rows.append({"course": c.name, "rms_m": c.size, "rms_in": c.size / INCH,
@@ -327,4 +462,5 @@ def nrmm(
         else ""
     )
     model = f"nonlinear, {w} wheels{env}"
-    return NrmmResult(vehicle.name, pd.DataFrame(ride_rows), pd.DataFrame(shock_rows), model)
+    return NrmmResult(vehicle.name, pd.DataFrame(ride_rows, columns=RIDE_COLUMNS),
+                      pd.DataFrame(shock_rows, columns=SHOCK_COLUMNS), model, (lo, hi), tol)  # fmt: skip

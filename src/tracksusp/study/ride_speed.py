@@ -5,8 +5,10 @@ The NRMM ride limit is the speed at which the driver's absorbed power reaches 6 
 a_w against comfort bands (below 0.315 m/s² not uncomfortable, 0.315–0.63 a little
 uncomfortable, 0.5–1 fairly uncomfortable, 0.8–1.6 uncomfortable, 1.25–2.5 very uncomfortable,
 above 2 extremely uncomfortable). :func:`ride_limited_speed` finds the lowest speed at which a
-metric reaches its limit (a log-spaced grid brackets the first crossing, then Brent's method
-refines it to ``xtol``), by default on the frequency-domain route
+metric reaches its limit -- :func:`tracksusp.study.limits.first_crossing`, the one definition
+of a limiting speed (a log-spaced grid brackets the first crossing, then Brent's method
+refines it to ``xtol``; a limit not reached in the range, or exceeded at its lowest speed, has
+speed None with the searched range) -- by default on the frequency-domain route
 (:func:`tracksusp.ride.spectral_ride_metrics`); any other evaluator -- a time-domain
 simulation with a controller (:func:`time_domain_evaluator`), a closed-loop model -- can be
 passed as ``evaluate``. :func:`ride_speed_table` runs designs × roughnesses × criteria on any
@@ -15,14 +17,13 @@ executor.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
 import pandas as pd
-from scipy.optimize import brentq
 
 from tracksusp import road as _road
 from tracksusp.errors import DesignError, check_positive
@@ -30,6 +31,7 @@ from tracksusp.metrics import ABSORBED_POWER_LIMIT_W
 from tracksusp.ride import spectral_ride_metrics
 from tracksusp.road import RoadCase, drive_length
 from tracksusp.study.executors import run_map
+from tracksusp.study.limits import first_crossing
 from tracksusp.study.roads import as_sweep_road
 from tracksusp.vehicle import Vehicle
 
@@ -112,13 +114,15 @@ class RideSpeed:
     Attributes
     ----------
     criterion : Criterion
-    speed : float
-        Lowest speed at which the metric reaches the limit (m/s); ``inf`` if it does not within
-        ``speed_range`` (``status == "not_reached"``), 0 if it is exceeded at the lowest speed
-        (``status == "exceeded"``).
+    speed : float or None
+        Lowest speed at which the metric reaches the limit (m/s); None when it is not found:
+        ``status == "not_reached"`` (the limit is not reached within ``speed_range``: the
+        speed is above ``speed_range[1]``) or ``"exceeded"`` (the limit is exceeded already at
+        ``speed_range[0]``: the speed is below it).
     status : {"found", "not_reached", "exceeded"}
     value : float
-        Metric at ``speed`` (the limit when found; at the range end otherwise).
+        Metric at ``speed`` (the limit when found), at the lowest speed (exceeded), the largest
+        seen on the grid (not reached).
     speed_range : (float, float)
         Search range (m/s).
     evaluations : int
@@ -126,22 +130,27 @@ class RideSpeed:
     """
 
     criterion: Criterion
-    speed: float
+    speed: float | None
     status: str
     value: float
     speed_range: tuple[float, float]
     evaluations: int
 
     @property
-    def speed_kmh(self) -> float:
-        """``speed`` in km/h."""
-        return 3.6 * self.speed
+    def speed_kmh(self) -> float | None:
+        """``speed`` in km/h (None when not found)."""
+        return None if self.speed is None else 3.6 * self.speed
+
+    def describe(self) -> str:
+        """``"23.4"`` (km/h), ``"> 108"`` (not reached) or ``"< 1.8"`` (exceeded)."""
+        lo, hi = self.speed_range
+        if self.status == "found":
+            return f"{self.speed_kmh:.1f}"
+        return f"> {3.6 * hi:.3g}" if self.status == "not_reached" else f"< {3.6 * lo:.3g}"
 
 
 def frequency_domain_evaluator(n_points: int = 600) -> Callable:
     """``evaluate(vehicle, road, speed) -> metrics`` on the PSD route (picklable partial)."""
-    import functools
-
     return functools.partial(_spectral, n_points=n_points)
 
 
@@ -276,25 +285,13 @@ def ride_limited_speed(
             else RoadCase.iso8608("gd", gd_n0=check_positive("road", road, "m³"))
         )
     evaluate = evaluate or frequency_domain_evaluator()
-    calls = 0
+    metric = functools.partial(_criterion_metric, evaluate, vehicle, road, criterion.metric)
+    r = first_crossing(metric, criterion.limit, (lo, hi), n_grid=n_grid, xtol=xtol)
+    return RideSpeed(criterion, r.speed, r.status, r.value, r.speed_range, r.evaluations)
 
-    def g(v):
-        nonlocal calls
-        calls += 1
-        value = evaluate(vehicle, road, float(v))[criterion.metric]
-        return float(value) - criterion.limit
 
-    grid = np.geomspace(lo, hi, max(2, int(n_grid)))
-    prev_v, prev_g = grid[0], g(grid[0])
-    if prev_g >= 0:
-        return RideSpeed(criterion, 0.0, "exceeded", prev_g + criterion.limit, (lo, hi), calls)
-    for v in grid[1:]:
-        gv = g(v)
-        if gv >= 0:
-            root = brentq(g, prev_v, v, xtol=xtol, rtol=1e-10)
-            return RideSpeed(criterion, float(root), "found", criterion.limit, (lo, hi), calls)
-        prev_v, prev_g = v, gv
-    return RideSpeed(criterion, math.inf, "not_reached", prev_g + criterion.limit, (lo, hi), calls)
+def _criterion_metric(evaluate, vehicle, road, name, speed):
+    return float(evaluate(vehicle, road, float(speed))[name])
 
 
 def _table_job(job) -> list[dict]:
@@ -312,9 +309,11 @@ def _table_job(job) -> list[dict]:
                 "criterion": c.label,
                 "metric": c.metric,
                 "limit": c.limit,
-                "speed": r.speed,
-                "speed_kmh": r.speed_kmh,
+                "speed": math.nan if r.speed is None else r.speed,
+                "speed_kmh": math.nan if r.speed is None else r.speed_kmh,
                 "status": r.status,
+                "speed_min_kmh": 3.6 * r.speed_range[0],
+                "speed_max_kmh": 3.6 * r.speed_range[1],
             }
         )
     return rows
@@ -350,8 +349,9 @@ def ride_speed_table(
     -------
     pandas.DataFrame
         ``design, road, road_class, gd_n0 (m³), roughness_rms (m), criterion, metric, limit,
-        speed (m/s), speed_kmh, status``; ``speed`` is ``inf`` when the limit is not reached
-        in the range.
+        speed (m/s), speed_kmh, status, speed_min_kmh, speed_max_kmh``; ``speed`` and
+        ``speed_kmh`` are NaN (null) unless ``status == "found"``: ``"not_reached"`` (above
+        ``speed_max_kmh``) or ``"exceeded"`` (below ``speed_min_kmh``).
     """
     if isinstance(designs, Vehicle):
         designs = {designs.name: designs}
