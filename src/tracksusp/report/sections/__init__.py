@@ -9,6 +9,7 @@ and figures. To add a section, write a module here and add it to :data:`SECTIONS
 from tracksusp.report.sections.active import active_section
 from tracksusp.report.sections.assumptions import assumptions_section
 from tracksusp.report.sections.frequency import frequency_section
+from tracksusp.report.sections.nrmm import nrmm_section
 from tracksusp.report.sections.paper import paper_section
 from tracksusp.report.sections.ride import ride_section
 from tracksusp.report.sections.vehicle import vehicle_section
@@ -21,6 +22,7 @@ SECTIONS = {
     "paper": paper_section,
     "frequency": frequency_section,
     "ride": ride_section,
+    "nrmm": nrmm_section,
     "active": active_section,
     "assumptions": assumptions_section,
 }
