@@ -5,14 +5,15 @@ Run: ``python benchmarks/bench_nrmm.py [DESIGN ...] [--repeat N]``. Prints a mar
 with medians (the machine is shared and noisy). Methods:
 
 * ``plain serial scan``: one :func:`~tracksusp.study.limits.first_crossing` per course, one
-  after the other (``parallel_grid=False, executor="serial"``);
+  after the other (``schedule="courses", executor="serial"``);
 * ``one task per course``: the same scans as 9 tasks on 2 workers, longest first
-  (``parallel_grid=False, workers=2``);
-* ``grid drives spread`` (the default): every course's grid speeds as independent drives on 2
-  workers, longest first, then the root refinements as one task per course
-  (``parallel_grid=True, workers=2``).
+  (``schedule="courses", workers=2``);
+* ``grid first``: every course's grid speeds as independent drives on 2 workers, longest
+  first, then the root refinements as one task per course (``schedule="grid"``);
+* ``drives as needed`` (the default): one search thread per course, each drive a task on a
+  shared pool of 2 workers (``schedule="drives"``).
 
-All three answer the same (checked: identical statuses and speeds).
+All answer the same (checked: identical statuses and speeds).
 """
 
 from __future__ import annotations
@@ -26,9 +27,10 @@ from tracksusp.design import load_design
 from tracksusp.study.nrmm import nrmm
 
 METHODS = {
-    "plain serial scan": {"parallel_grid": False, "executor": "serial"},
-    "one task per course, 2 workers": {"parallel_grid": False, "workers": 2},
-    "grid drives spread, 2 workers (default)": {"parallel_grid": True, "workers": 2},
+    "plain serial scan": {"schedule": "courses", "executor": "serial"},
+    "one task per course, 2 workers": {"schedule": "courses", "workers": 2},
+    "grid first, then refinements, 2 workers": {"schedule": "grid", "workers": 2},
+    "drives as needed, 2 workers (default)": {"schedule": "drives", "workers": 2},
 }
 
 
@@ -60,7 +62,7 @@ def main():
         nrmm(v, workers=1, executor="serial", tol_kmh=50.0)  # compile / load the plant once
         ref = None
         for label, opts in METHODS.items():
-            if args.only_default and not opts["parallel_grid"]:
+            if args.only_default and opts["schedule"] != "drives":
                 continue
             times, cpus, result = [], [], None
             for _ in range(args.repeat):

@@ -152,16 +152,20 @@ def test_speed_range_edge_statuses(m113, two_halfrounds):
     assert all(s["speed_kmh"] is None for s in d["shock"])
 
 
-def test_parallel_grid_gives_the_plain_scans_answers(m113, two_halfrounds):
-    """Evaluating every grid speed first (spread over workers) and then refining is the same
-    first_crossing: identical statuses and speeds as one plain scan per course."""
+def test_every_schedule_gives_the_plain_scans_answers(m113, two_halfrounds):
+    """Drives spread over a pool (as they are needed, or the whole grid first) are the same
+    first_crossing: identical statuses and speeds as one plain serial scan per course, and
+    the "drives" schedule runs exactly the plain scan's drives."""
     cs = N.terrain_courses(two_halfrounds)
     opts = {"wheels": "rigid", "envelope": True}
     rng = (4 / 3.6, 60 / 3.6)
-    a = N.nrmm_searches(m113, cs, rng, 0.5 / 3.6, 6, opts, executor="serial")
-    b = N.nrmm_searches(m113, cs, rng, 0.5 / 3.6, 6, opts, executor="serial", parallel_grid=False)
-    assert [x.status for x in a] == [x.status for x in b]
-    assert [x.speed for x in a] == [x.speed for x in b]
+    b = N.nrmm_searches(m113, cs, rng, 0.5 / 3.6, 6, opts, executor="serial", schedule="courses")
+    a = N.nrmm_searches(m113, cs, rng, 0.5 / 3.6, 6, opts, executor="serial", schedule="grid")
+    d = N.nrmm_searches(m113, cs, rng, 0.5 / 3.6, 6, opts, executor="process", workers=2)
+    for x in (a, d):
+        assert [r.status for r in x] == [r.status for r in b]
+        assert [r.speed for r in x] == [r.speed for r in b]
+    assert [r.evaluations for r in d] == [r.evaluations for r in b]
     found = [x for x in a if x.status == "found"]
     assert found  # the 20 in half-round reaches 2.5 g in 4-60 km/h
     c20 = cs[1]

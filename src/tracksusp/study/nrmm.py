@@ -29,6 +29,8 @@ import importlib.resources
 import math
 import os
 import re
+import signal
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -41,7 +43,7 @@ from tracksusp.metrics import absorbed_power
 from tracksusp.road.crg import CrgRoad
 from tracksusp.road.envelope import wheel_envelope
 from tracksusp.sim import simulate as _simulate
-from tracksusp.study.executors import run_map
+from tracksusp.study.executors import resolve_executor, run_map
 from tracksusp.study.limits import SpeedLimit, crossing_grid, first_crossing
 from tracksusp.vehicle import GRAVITY, Vehicle
 
@@ -59,6 +61,7 @@ __all__ = [
     "obstacle_shock",
     "nrmm",
     "nrmm_searches",
+    "SCHEDULES",
 ]
 
 #: The NRMM ride limit: 6 W absorbed power at the driver.
@@ -323,6 +326,39 @@ def _search(job) -> SpeedLimit:
     )
 
 
+#: How :func:`nrmm_searches` spreads the drives over the workers.
+SCHEDULES = ("drives", "grid", "courses")
+
+
+def _quiet_worker() -> None:  # pragma: no cover - runs in the worker processes
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _drive_pool_searches(vehicle, courses, speed_range, xtol, n_grid, options, workers):
+    """The ``"drives"`` schedule: one search thread per course, drives on a process pool."""
+    order = sorted(range(len(courses)),
+                   key=lambda i: -_drive_cost(vehicle, courses[i], speed_range[0]))  # fmt: skip
+    with ProcessPoolExecutor(max_workers=workers, initializer=_quiet_worker) as pool:
+
+        def search(i: int) -> SpeedLimit:
+            course = courses[i]
+
+            def metric(speed: float) -> float:
+                return pool.submit(_evaluate, (vehicle, course, speed, options)).result()
+
+            return first_crossing(metric, _limit(course), speed_range, n_grid=n_grid, xtol=xtol)
+
+        with ThreadPoolExecutor(max_workers=len(courses)) as threads:
+            futures = {i: threads.submit(search, i) for i in order}
+            try:
+                return [futures[i].result() for i in range(len(courses))]
+            except BaseException:
+                for f in futures.values():
+                    f.cancel()
+                pool.shutdown(wait=False, cancel_futures=True)
+                raise
+
+
 def nrmm_searches(
     vehicle: Vehicle,
     courses: list[NrmmCourse],
@@ -333,25 +369,39 @@ def nrmm_searches(
     *,
     executor: str | None = None,
     workers: int | None = None,
-    parallel_grid: bool = True,
+    schedule: str = "drives",
 ) -> list[SpeedLimit]:
     """:func:`first_crossing` of every course, the drives spread over the workers.
 
-    With ``parallel_grid`` (default) the searches run in two rounds: (1) every course's grid
-    speeds (:func:`~tracksusp.study.limits.crossing_grid`) as independent drives, the longest
-    (lowest-speed ride drives) first; (2) the root refinement of each course whose grid
-    brackets a crossing, one task per course, the costliest first. Each search is then
-    :func:`first_crossing` with its grid values ``known``: the same definition and the same
-    answer as a serial scan; the grid speeds above a course's first crossing (the cheap, fast
-    drives) are the only extra work. Without ``parallel_grid`` each course is one task (the
-    plain scan).
+    Every schedule runs the same :func:`first_crossing` per course and gives the same answers;
+    they differ in how the drives reach the workers:
+
+    ``"drives"`` (default)
+        One thread per course in this process runs its search; each drive the search asks for
+        is a task on a shared process pool, served first come first served. The drives are
+        exactly those of a serial scan (none wasted) and the pool is never idle while a
+        search can go on; the ride searches (long low-speed drives) start first. With a
+        serial executor (or ``"dask"``), the ``"courses"`` schedule is used.
+    ``"grid"``
+        Two rounds: (1) every course's grid speeds
+        (:func:`~tracksusp.study.limits.crossing_grid`) as independent drives, the longest
+        first; (2) the root refinement of each course whose grid brackets a crossing, one task
+        per course; the grid speeds above a course's first crossing are extra drives.
+    ``"courses"``
+        One task per course (the plain scan when serial).
 
     Returns
     -------
     list of SpeedLimit
         In the order of ``courses``.
     """
-    if not parallel_grid:
+    if schedule not in SCHEDULES:
+        raise DesignError("schedule", schedule, "one of " + ", ".join(map(repr, SCHEDULES)))
+    name, n_workers, _ = resolve_executor(executor, workers, None, len(courses))
+    if schedule == "drives" and name == "process":
+        return _drive_pool_searches(vehicle, courses, speed_range, xtol, n_grid, options,
+                                    n_workers)  # fmt: skip
+    if schedule != "grid":
         jobs = [(vehicle, c, speed_range, xtol, n_grid, options, None) for c in courses]
         order = sorted(
             range(len(jobs)), key=lambda i: -_drive_cost(vehicle, courses[i], speed_range[0])
@@ -406,7 +456,7 @@ def nrmm(
     envelope: bool = True,
     executor: str | None = None,
     workers: int | None = None,
-    parallel_grid: bool = True,
+    schedule: str = "drives",
 ) -> NrmmResult:
     """The NRMM ride- and shock-limited speeds of ``vehicle`` on every course in ``terrain``.
 
@@ -427,9 +477,8 @@ def nrmm(
         Drive the wheels on the wheel envelope (radius ``vehicle.wheel_radius``).
     executor, workers
         As :func:`tracksusp.study.executors.run_map`.
-    parallel_grid : bool
-        Spread the grid drives of every course over the workers (see :func:`nrmm_searches`);
-        False runs one task per course (the plain scan; same answers).
+    schedule : {"drives", "grid", "courses"}
+        How the drives are spread over the workers (:func:`nrmm_searches`; same answers).
 
     Returns
     -------
@@ -442,7 +491,7 @@ def nrmm(
     options = {"wheels": w, "envelope": envelope}
     results = nrmm_searches(
         vehicle, courses, (lo / 3.6, hi / 3.6), tol / 3.6, n_grid, options,
-        executor=executor, workers=workers, parallel_grid=parallel_grid,
+        executor=executor, workers=workers, schedule=schedule,
     )  # fmt: skip
     ride_rows, shock_rows = [], []
     for c, r in zip(courses, results, strict=True):
