@@ -330,23 +330,35 @@ def _search(job) -> SpeedLimit:
 SCHEDULES = ("drives", "grid", "courses")
 
 
-def _quiet_worker() -> None:  # pragma: no cover - runs in the worker processes
+_WORKER: dict = {}
+
+
+def _init_drive_worker(vehicle, courses, options) -> None:  # pragma: no cover - in workers
+    """Pool initializer of the ``"drives"`` schedule: the vehicle and courses are sent once
+    per worker (a vehicle pickles to megabytes), the drives then only name a course and a
+    speed."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _WORKER.update(vehicle=vehicle, courses=courses, options=options)
+
+
+def _worker_drive(i: int, speed: float) -> float:  # pragma: no cover - in workers
+    w = _WORKER
+    return _evaluate((w["vehicle"], w["courses"][i], speed, w["options"]))
 
 
 def _drive_pool_searches(vehicle, courses, speed_range, xtol, n_grid, options, workers):
     """The ``"drives"`` schedule: one search thread per course, drives on a process pool."""
     order = sorted(range(len(courses)),
                    key=lambda i: -_drive_cost(vehicle, courses[i], speed_range[0]))  # fmt: skip
-    with ProcessPoolExecutor(max_workers=workers, initializer=_quiet_worker) as pool:
+    with ProcessPoolExecutor(max_workers=workers, initializer=_init_drive_worker,
+                             initargs=(vehicle, list(courses), options)) as pool:  # fmt: skip
 
         def search(i: int) -> SpeedLimit:
-            course = courses[i]
-
             def metric(speed: float) -> float:
-                return pool.submit(_evaluate, (vehicle, course, speed, options)).result()
+                return pool.submit(_worker_drive, i, speed).result()
 
-            return first_crossing(metric, _limit(course), speed_range, n_grid=n_grid, xtol=xtol)
+            return first_crossing(metric, _limit(courses[i]), speed_range, n_grid=n_grid,
+                                  xtol=xtol)  # fmt: skip
 
         with ThreadPoolExecutor(max_workers=len(courses)) as threads:
             futures = {i: threads.submit(search, i) for i in order}
