@@ -27,7 +27,7 @@ def courses():
 
 @pytest.fixture(scope="module")
 def m113():
-    return load_design("m113")
+    return load_design("m113").vehicle
 
 
 def test_packaged_terrain_has_every_course(courses):
@@ -84,7 +84,7 @@ def test_ride_course_power_equals_an_independent_filter(m113, courses):
     c = courses["detrended_rms_course_2in"]
     speed, dt = 20 / 3.6, 1e-3
     road = wheel_envelope(c.road, m113.wheel_radius, c.road.extent)
-    p = N.ride_course_power(m113, c, speed, wheels="rigid", dt=dt)
+    p = N.ride_course_power(m113, c, speed, wheels="rigid", track=False, dt=dt)
     q = _window_power_lsim(m113, road, speed, dt)
     assert p > 0.1  # a real signal on this course
     assert p == pytest.approx(q, rel=0.01)
@@ -109,8 +109,8 @@ def test_shock_peak_vanishes_at_very_low_speed(m113, courses):
     (a kink of slope √((r + H)² − r²)/r), linear in v. So the peak → 0 ∝ v: the 2.5 g limit is
     far away and halving the speed halves the peak (to 10 %)."""
     c = courses["halfround_4in"]
-    slow = N.obstacle_shock(m113, c, 0.125 / 3.6, wheels="rigid")
-    slower = N.obstacle_shock(m113, c, 0.0625 / 3.6, wheels="rigid")
+    slow = N.obstacle_shock(m113, c, 0.125 / 3.6, wheels="rigid", track=False)
+    slower = N.obstacle_shock(m113, c, 0.0625 / 3.6, wheels="rigid", track=False)
     assert slow < 0.01 * N.SHOCK_LIMIT_G
     assert slow / slower == pytest.approx(2.0, rel=0.1)
 
@@ -157,8 +157,8 @@ def test_every_schedule_gives_the_plain_scans_answers(m113, two_halfrounds):
     first_crossing: identical statuses and speeds as one plain serial scan per course, and
     the "drives" schedule runs exactly the plain scan's drives."""
     cs = N.terrain_courses(two_halfrounds)
-    opts = {"wheels": "rigid", "envelope": True}
-    rng = (4 / 3.6, 60 / 3.6)
+    opts = {"wheels": "rigid", "envelope": True, "track": False}
+    rng = (0.5 / 3.6, 60 / 3.6)
     b = N.nrmm_searches(m113, cs, rng, 0.5 / 3.6, 6, opts, executor="serial", schedule="courses")
     a = N.nrmm_searches(m113, cs, rng, 0.5 / 3.6, 6, opts, executor="serial", schedule="grid")
     d = N.nrmm_searches(m113, cs, rng, 0.5 / 3.6, 6, opts, executor="process", workers=2)
@@ -167,13 +167,13 @@ def test_every_schedule_gives_the_plain_scans_answers(m113, two_halfrounds):
         assert [r.speed for r in x] == [r.speed for r in b]
     assert [r.evaluations for r in d] == [r.evaluations for r in b]
     found = [x for x in a if x.status == "found"]
-    assert found  # the 20 in half-round reaches 2.5 g in 4-60 km/h
+    assert found  # the 20 in half-round reaches 2.5 g in 0.5-60 km/h
     c20 = cs[1]
     # the limit is met at the speed found: the peak there is 2.5 g (Brent's tolerance: the
     # bracket of 0.5 km/h around it straddles the limit)
     v = found[0].speed
-    below = N.obstacle_shock(m113, c20, v - 0.5 / 3.6, wheels="rigid")
-    above = N.obstacle_shock(m113, c20, v + 0.5 / 3.6, wheels="rigid")
+    below = N.obstacle_shock(m113, c20, v - 0.5 / 3.6, wheels="rigid", track=False)
+    above = N.obstacle_shock(m113, c20, v + 0.5 / 3.6, wheels="rigid", track=False)
     assert min(below, above) <= N.SHOCK_LIMIT_G <= max(below, above)
 
 

@@ -185,16 +185,16 @@ def plot_ride_speed(table: pd.DataFrame, *, max_speed_kmh: float | None = None) 
                 ms=3,
                 label=f"{d}: {c}",
             )
+            status = g["status"].to_numpy() if "status" in g else None
             over = ~np.isfinite(g["speed_kmh"].to_numpy())
-            if over.any():
-                ax.plot(
-                    x[over],
-                    np.full(over.sum(), top),
-                    ls="none",
-                    marker="^",
-                    mfc="none",
-                    color=f"C{i}",
-                )
+            under = np.zeros_like(over)
+            if status is not None:  # not reached: at the top; exceeded: at the bottom
+                under = over & (status == "exceeded")
+                over = over & (status != "exceeded")
+            for mask, y, mk in ((over, top, "^"), (under, 0.0, "v")):
+                if mask.any():
+                    ax.plot(x[mask], np.full(mask.sum(), y), ls="none", marker=mk,
+                            mfc="none", color=f"C{i}")  # fmt: skip
     ax.set_xscale("log")
     ax.set_xlabel("road roughness G_d(n0) (10⁻⁶ m³, ISO 8608, n0 = 0.1 cycle/m)")
     ax.set_ylabel("ride-limited speed (km/h)")

@@ -147,16 +147,17 @@ def _class_rows(job) -> list[dict]:
             xtol=o["xtol"],
             evaluate=ev,
         )
+        speed = math.nan if r.speed is None else float(r.speed)
         if name == "passive":
-            passive_speed = r.speed
-        gain = r.speed / passive_speed if passive_speed and passive_speed > 0 else math.nan
+            passive_speed = speed
+        gain = speed / passive_speed if passive_speed > 0 else math.nan
         rows.append(
             {
                 "road_class": cls,
                 "controller": name,
                 "criterion": crit.label,
-                "speed": r.speed,
-                "speed_kmh": r.speed_kmh,
+                "speed": speed,
+                "speed_kmh": 3.6 * speed,
                 "status": r.status,
                 "speed_gain": gain,
             }

@@ -94,30 +94,36 @@ def _pitch_resonance_speed(vehicle, wavelength: float) -> float:
 
 
 def default_fidelity_roads(design) -> list[tuple[str, object, float, float, float]]:
-    """``(label, road, speed m/s, duration s, settle s)`` of the ladder's three roads: the
-    design's sine road at its linear pitch resonance, ISO 8608 class D at 30 km/h, and the
+    """``(label, road, speed m/s, duration s, settle s)`` of the ladder's roads: the design's
+    sine road at its linear pitch resonance, ISO 8608 classes C, D and E (at 40, 30 and
+    15 km/h; the design's realisations where it has them), and the
     design's obstacle (else a 0.15 m half-round) at 20 km/h -- as a bare obstacle, so that
     the envelope rung, not the road, makes the wheel-centre path."""
     design = as_design(design)
     v = design.vehicle
     sine = next((c.road for c in design.roads.values() if isinstance(c.road, SineRoad)), None)
     sine = sine or SineRoad(0.1, 8.0)
-    d_road = next(
-        (c.road for c in design.roads.values()
-         if isinstance(c.road, Iso8608Road) and c.road.road_class == "D"),
-        Iso8608Road("D", 1500.0, seed=2),
-    )  # fmt: skip
+
+    def iso(cls: str, seed: int):
+        return next(
+            (c.road for c in design.roads.values()
+             if isinstance(c.road, Iso8608Road) and c.road.road_class == cls),
+            Iso8608Road(cls, 1500.0, seed=seed),
+        )  # fmt: skip
+
     bump = next(
         (c.road for c in design.roads.values() if isinstance(c.road, HalfRound)),
         HalfRound(0.15, 10.0),
     )
     bump = dataclasses.replace(bump, wheel_radius=0.0)
     v_res = _pitch_resonance_speed(v, sine.wavelength)
-    h = sine.height
+    h = sine.h
     return [
         (f"sine h = {h:g} m, a = {sine.wavelength:g} m at {3.6 * v_res:.1f} km/h (pitch resonance)",
          sine, v_res, 16.0, 6.0),
-        ("ISO 8608 class D at 30 km/h", d_road, 30 / 3.6, 40.0, 2.0),
+        ("ISO 8608 class C at 40 km/h", iso("C", 1), 40 / 3.6, 40.0, 2.0),
+        ("ISO 8608 class D at 30 km/h", iso("D", 2), 30 / 3.6, 40.0, 2.0),
+        ("ISO 8608 class E at 15 km/h", iso("E", 3), 15 / 3.6, 40.0, 2.0),
         (f"half-round r = {bump.radius:g} m at 20 km/h", bump, 20 / 3.6,
          math.ceil((bump.position + 2 * bump.radius + 12.0) / (20 / 3.6)), 0.0),
     ]  # fmt: skip

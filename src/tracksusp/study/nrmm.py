@@ -13,8 +13,9 @@ half-round obstacles, from Project Chrono):
 
 Both are :func:`tracksusp.study.limits.first_crossing` of a simulated metric against speed
 (the one definition of a limiting speed), searched to ``tol`` (0.25 km/h by default). The
-drives use the nonlinear model with the road wheels on the wheel envelope of the course
-(:func:`tracksusp.road.envelope.wheel_envelope`, computed once per course) and, when the
+drives use the full model ladder the design has data for: the nonlinear model with the road
+wheels on the course's wheel envelope (:func:`tracksusp.road.envelope.wheel_envelope`), the
+track when the design has one, and, when the
 design has road-wheel masses, unsprung wheels.
 
 A drive starts with the front road wheel ``LEAD_IN`` m before the section (obstacle) on the
@@ -41,7 +42,6 @@ from scipy.signal import butter, sosfilt
 from tracksusp.errors import DesignError, check_positive
 from tracksusp.metrics import absorbed_power
 from tracksusp.road.crg import CrgRoad
-from tracksusp.road.envelope import wheel_envelope
 from tracksusp.sim import simulate as _simulate
 from tracksusp.study.executors import resolve_executor, run_map
 from tracksusp.study.limits import SpeedLimit, crossing_grid, first_crossing
@@ -153,15 +153,16 @@ def _wheels(vehicle: Vehicle, wheels: str | None) -> str:
     return "unsprung" if ok else "rigid"
 
 
-def _road_under_wheels(vehicle: Vehicle, course: NrmmCourse, envelope: bool):
-    if not envelope or vehicle.wheel_radius <= 0:
-        return course.road
-    return _envelope_cached(course.path, course.road.extent, vehicle.wheel_radius)
-
-
-@functools.lru_cache(maxsize=32)
-def _envelope_cached(path, extent, radius):
-    return wheel_envelope(CrgRoad(path), radius, extent)
+def _options(vehicle: Vehicle, wheels: str | None, envelope: bool, track: bool | None) -> dict:
+    """Model options of a drive: nonlinear, the wheels, the wheel envelope and the track (the
+    full ladder where the design has the data)."""
+    use_track = (vehicle.track is not None) if track is None else bool(track)
+    return {
+        "model": "nonlinear",
+        "wheels": _wheels(vehicle, wheels),
+        "envelope": bool(envelope and vehicle.wheel_radius > 0),
+        "track": use_track,
+    }
 
 
 def ride_course_power(
@@ -171,6 +172,7 @@ def ride_course_power(
     *,
     wheels: str | None = None,
     envelope: bool = True,
+    track: bool | None = None,
     dt: float = 2.0e-3,
 ) -> float:
     """Absorbed power at the driver (W) over a ride course's undulated section at ``speed``.
@@ -188,8 +190,8 @@ def ride_course_power(
     duration = (u1 - start - driver_x) / speed
     duration = math.ceil(duration / dt) * dt
     traj = _simulate(
-        vehicle, _road_under_wheels(vehicle, course, envelope), speed, duration,
-        model="nonlinear", wheels=_wheels(vehicle, wheels), dt=dt, start=start,
+        vehicle, course.road, speed, duration, dt=dt, start=start,
+        **_options(vehicle, wheels, envelope, track),
     )  # fmt: skip
     return absorbed_power(traj.t, traj[f"acc_{vehicle.driver.name}"], settle=t_in)
 
@@ -201,6 +203,7 @@ def obstacle_shock(
     *,
     wheels: str | None = None,
     envelope: bool = True,
+    track: bool | None = None,
     dt: float = 1.0e-3,
 ) -> float:
     """Peak vertical acceleration at the driver (g) over an obstacle at ``speed``, after a
@@ -212,8 +215,8 @@ def obstacle_shock(
     duration = (b + 2.0 - float(x.min()) - start) / speed + 0.5
     duration = math.ceil(duration / dt) * dt
     traj = _simulate(
-        vehicle, _road_under_wheels(vehicle, course, envelope), speed, duration,
-        model="nonlinear", wheels=_wheels(vehicle, wheels), dt=dt, start=start,
+        vehicle, course.road, speed, duration, dt=dt, start=start,
+        **_options(vehicle, wheels, envelope, track),
     )  # fmt: skip
     sos = butter(2, SHOCK_FILTER_HZ, fs=1.0 / dt, output="sos")
     acc = sosfilt(sos, traj[f"acc_{vehicle.driver.name}"])
@@ -466,6 +469,7 @@ def nrmm(
     n_grid: int = 8,
     wheels: str | None = None,
     envelope: bool = True,
+    track: bool | None = None,
     executor: str | None = None,
     workers: int | None = None,
     schedule: str = "drives",
@@ -487,6 +491,8 @@ def nrmm(
         Default: unsprung when every station has a road-wheel mass and contact stiffness.
     envelope : bool
         Drive the wheels on the wheel envelope (radius ``vehicle.wheel_radius``).
+    track : bool, optional
+        Apply the track (belt tension, shoe bridging); default: when the design has one.
     executor, workers
         As :func:`tracksusp.study.executors.run_map`.
     schedule : {"drives", "grid", "courses"}
@@ -500,7 +506,7 @@ def nrmm(
     tol = check_positive("tol_kmh", tol_kmh, "km/h")
     courses = terrain_courses(terrain)
     w = _wheels(vehicle, wheels)
-    options = {"wheels": w, "envelope": envelope}
+    options = {"wheels": w, "envelope": envelope, "track": track}
     results = nrmm_searches(
         vehicle, courses, (lo / 3.6, hi / 3.6), tol / 3.6, n_grid, options,
         executor=executor, workers=workers, schedule=schedule,
@@ -522,6 +528,9 @@ def nrmm(
         if envelope and vehicle.wheel_radius > 0
         else ""
     )
-    model = f"nonlinear, {w} wheels{env}"
+    use_track = (vehicle.track is not None) if track is None else bool(track)
+    model = f"nonlinear, {w} wheels{env}" + (
+        ", track (tension, shoe bridging)" if use_track else ""
+    )
     return NrmmResult(vehicle.name, pd.DataFrame(ride_rows, columns=RIDE_COLUMNS),
                       pd.DataFrame(shock_rows, columns=SHOCK_COLUMNS), model, (lo, hi), tol)  # fmt: skip

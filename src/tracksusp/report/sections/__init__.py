@@ -8,6 +8,7 @@ and figures. To add a section, write a module here and add it to :data:`SECTIONS
 
 from tracksusp.report.sections.active import active_section
 from tracksusp.report.sections.assumptions import assumptions_section
+from tracksusp.report.sections.fidelity import fidelity_section
 from tracksusp.report.sections.frequency import frequency_section
 from tracksusp.report.sections.nrmm import nrmm_section
 from tracksusp.report.sections.paper import paper_section
@@ -23,6 +24,7 @@ SECTIONS = {
     "frequency": frequency_section,
     "ride": ride_section,
     "nrmm": nrmm_section,
+    "fidelity": fidelity_section,
     "active": active_section,
     "assumptions": assumptions_section,
 }

@@ -18,7 +18,7 @@ def _pct(x) -> str:
 
 
 def fidelity_section(ctx: ReportContext) -> Section:
-    """The model ladder on the sine road, class D and the obstacle, and the 6 W speed."""
+    """The model ladder on the sine road, classes C-E and the obstacle, and the 6 W speed."""
     v = ctx.vehicle
     s = Section("Model fidelity: what each element changes")
     rungs = available_rungs(v)
@@ -31,9 +31,13 @@ def fidelity_section(ctx: ReportContext) -> Section:
         "reaches its limit) on each model. Where the routes differ, the reason is the element "
         "the row adds: lift-off and stops cut the response of the linear model at resonance; "
         "unsprung wheels add the wheel-hop band; the envelope and the track filter the short "
-        "wavelengths."
+        "wavelengths (the envelope row against the row above it is the envelope's effect: on the "
+        "sine road and the random roads small, because their wavelengths are long against the "
+        "wheel; over the obstacle large). The time route's 6 W speed comes from one road "
+        "realisation driven for a finite time, so it scatters by a few km/h about the "
+        "stationary (frequency-route) value even for the linear model."
     )
-    ctx.progress("  fidelity: the model ladder (5 models x 3 roads, 6 W searches)")
+    ctx.progress("  fidelity: the model ladder (5 models x 5 roads, 6 W searches)")
     table = fidelity_ladder(ctx.design, quick=ctx.quick, ride_speed=True)
     ctx.metrics["fidelity"] = table.to_dict("records")
     runs = table[table["road"].str.startswith("6 W") == False]  # noqa: E712

@@ -70,7 +70,11 @@ def ride_section(ctx: ReportContext) -> Section:
         plot_ride_speed(table, max_speed_kmh=108.0),
         "Ride-limited speed against ISO 8608 roughness: the speed at which the driver's "
         "absorbed power reaches 6 W and ISO 2631-1 a_w reaches 0.315, 0.63 and 1.0 m/s² "
-        "(linear model, frequency-domain route).",
+        "(model: linear, rigid wheels, frequency-domain route; open markers at the top: not "
+        "reached in the searched range, at the bottom: exceeded at its lowest speed). The "
+        "nonlinear models' 6 W speeds on class D are in the model-fidelity section, the NRMM "
+        "courses' in the NRMM section: they differ from this route by the lift-off, stops, "
+        "wheel masses, envelope and track the linear model leaves out.",
     )
     lo, hi = 3.6 * 0.5, 3.6 * 30.0
     shown = table.assign(
@@ -95,6 +99,7 @@ def ride_section(ctx: ReportContext) -> Section:
     )
     ctx.metrics["ride"] = {
         "cases": rows,
+        "ride_limited_speed_model": "linear, rigid wheels, frequency-domain route",
         "ride_limited_speed_kmh": {
             f"{r.road_class}|{r.criterion}": r.speed_kmh for r in table.itertuples()
         },
