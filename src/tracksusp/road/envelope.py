@@ -59,13 +59,22 @@ def envelope_heights(height, dx: float, radius: float) -> np.ndarray:
     dx = check_positive("dx", dx, "m")
     radius = check_nonnegative("radius", radius, "m")
     k_max = int(math.floor(radius / dx + 1e-12))
+    caps = [
+        math.sqrt(max(radius * radius - (k * dx) ** 2, 0.0)) - radius for k in range(1, k_max + 1)
+    ]
+    return _window_max(h, caps)
+
+
+def _window_max(h: np.ndarray, caps) -> np.ndarray:
+    """``max over |j| ≤ K of h[i + j] + cap_|j|`` (cap_0 = 0, ends held), one vector maximum
+    per offset: the wheel envelope (circular caps) and shoe bridging (zero caps)."""
+    k_max = len(caps)
     if k_max == 0:
         return h.copy()
     n = h.size
     padded = np.concatenate([np.full(k_max, h[0]), h, np.full(k_max, h[-1])])
     out = h.copy()  # offset 0: cap 0
-    for k in range(1, k_max + 1):
-        cap = math.sqrt(max(radius * radius - (k * dx) ** 2, 0.0)) - radius
+    for k, cap in enumerate(caps, start=1):
         ahead = padded[k_max + k : k_max + k + n]
         behind = padded[k_max - k : k_max - k + n]
         np.maximum(out, np.maximum(ahead, behind) + cap, out=out)
@@ -93,15 +102,7 @@ def bridged_heights(height, dx: float, shoe_pitch: float) -> np.ndarray:
     h = np.asarray(height, dtype=float)
     dx = check_positive("dx", dx, "m")
     k = int(math.floor(0.5 * check_nonnegative("shoe_pitch", shoe_pitch, "m") / dx + 1e-12))
-    if k == 0:
-        return h.copy()
-    padded = np.concatenate([np.full(k, h[0]), h, np.full(k, h[-1])])
-    out = h.copy()
-    n = h.size
-    for j in range(1, k + 1):
-        np.maximum(out, padded[k + j : k + j + n], out=out)
-        np.maximum(out, padded[k - j : k - j + n], out=out)
-    return out
+    return _window_max(h, [0.0] * k)
 
 
 def wheel_envelope(
