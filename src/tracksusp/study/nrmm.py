@@ -39,6 +39,7 @@ import numpy as np
 import pandas as pd
 from scipy.signal import butter, sosfilt
 
+from tracksusp.design import as_design
 from tracksusp.errors import DesignError, check_positive
 from tracksusp.metrics import absorbed_power
 from tracksusp.road.crg import CrgRoad
@@ -505,6 +506,7 @@ def nrmm(
     lo, hi = (check_positive("speed_range_kmh", s, "km/h") for s in speed_range_kmh)
     tol = check_positive("tol_kmh", tol_kmh, "km/h")
     courses = terrain_courses(terrain)
+    vehicle = as_design(vehicle).vehicle  # a Design or a Vehicle
     w = _wheels(vehicle, wheels)
     options = {"wheels": w, "envelope": envelope, "track": track}
     results = nrmm_searches(
