@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 from tracksusp import __version__
@@ -82,6 +83,13 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write(f"tracksusp {args.command}: interrupted\n")
         return 130
+    except BrokenPipeError:
+        # the reader went away (``tracksusp info --json | head -1``): stop quietly, as cat does
+        try:
+            sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - stdout must stay open to exit
+        except OSError:
+            pass
+        return 0
     except OSError as exc:
         sys.stderr.write(f"tracksusp {args.command}: error: {exc}\n")
         return 2

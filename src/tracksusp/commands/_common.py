@@ -15,6 +15,8 @@ from tracksusp.jsonable import to_jsonable
 from tracksusp.vehicle import Vehicle
 
 __all__ = [
+    "figure_file",
+    "FIGURE_SUFFIXES",
     "add_design_argument",
     "load_vehicle",
     "load_design_arg",
@@ -22,6 +24,22 @@ __all__ = [
     "print_json",
     "add_command",
 ]
+
+
+#: Figure formats the CLI writes (matplotlib's, by file suffix).
+FIGURE_SUFFIXES = (".png", ".svg", ".pdf", ".jpg", ".jpeg", ".eps", ".ps", ".tif", ".tiff",
+                   ".webp", ".svgz", ".pgf", ".gif", ".avif")  # fmt: skip
+
+
+def figure_file(text: str) -> str:
+    """argparse ``type=`` of a figure path: refused at parse time (before any computation)
+    unless its suffix names a format matplotlib writes."""
+    suffix = ("." + text.rsplit(".", 1)[-1].lower()) if "." in text.rsplit("/", 1)[-1] else ""
+    if suffix not in FIGURE_SUFFIXES:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: a figure file name ending in " + ", ".join(FIGURE_SUFFIXES[:4]) + " ..."
+        )
+    return text
 
 
 def add_command(sub, name: str, help_: str, examples: str, func) -> argparse.ArgumentParser:

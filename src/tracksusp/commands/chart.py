@@ -7,6 +7,7 @@ import math
 from tracksusp.commands._common import (
     add_command,
     add_design_argument,
+    figure_file,
     load_vehicle,
     parse_range,
     print_json,
@@ -82,7 +83,14 @@ def register(sub) -> None:
         default="rigid",
         help="hull model and road case, '+'-joined: rigid|unsprung, roll, same|anti|left|right",
     )
-    p.add_argument("-o", "--output", metavar="FILE", default=None, help="write the chart (PNG...)")
+    p.add_argument(
+        "-o",
+        "--output",
+        metavar="FILE",
+        default=None,
+        type=figure_file,
+        help="write the chart (PNG...)",
+    )
     p.add_argument("--json", action="store_true", help="machine-readable output")
 
 

@@ -5,7 +5,13 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from tracksusp.commands._common import add_command, add_design_argument, load_vehicle, print_json
+from tracksusp.commands._common import (
+    add_command,
+    add_design_argument,
+    figure_file,
+    load_vehicle,
+    print_json,
+)
 from tracksusp.errors import DesignError
 from tracksusp.fileio import atomic_path
 from tracksusp.plots.nrmm import plot_nrmm
@@ -35,7 +41,9 @@ def register(sub) -> None:
         metavar="DIR|FILE",
         help="write the tables: FILE.csv (one table) or a folder (nrmm_ride.csv, nrmm_shock.csv)",
     )
-    p.add_argument("--plot", default=None, metavar="FILE", help="the two NRMM charts")
+    p.add_argument(
+        "--plot", default=None, metavar="FILE", type=figure_file, help="the two NRMM charts"
+    )
     p.add_argument(
         "--terrain",
         default=None,

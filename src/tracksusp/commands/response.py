@@ -8,6 +8,7 @@ import io
 from tracksusp.commands._common import (
     add_command,
     add_design_argument,
+    figure_file,
     load_vehicle,
     parse_range,
     print_json,
@@ -69,7 +70,13 @@ def register(sub) -> None:
     out = p.add_mutually_exclusive_group()
     out.add_argument("--json", action="store_true", help="machine-readable output")
     out.add_argument("--csv", metavar="FILE", default=None, help="write the table as CSV")
-    out.add_argument("--plot", metavar="FILE", default=None, help="write a figure (PNG, PDF, SVG)")
+    out.add_argument(
+        "--plot",
+        metavar="FILE",
+        default=None,
+        type=figure_file,
+        help="write a figure (PNG, PDF, SVG)",
+    )
 
 
 def _csv_text(table) -> str:

@@ -4,7 +4,13 @@ from __future__ import annotations
 
 import math
 
-from tracksusp.commands._common import add_command, add_design_argument, load_design_arg, print_json
+from tracksusp.commands._common import (
+    add_command,
+    add_design_argument,
+    figure_file,
+    load_design_arg,
+    print_json,
+)
 from tracksusp.design import load_design
 from tracksusp.errors import DesignError
 from tracksusp.fileio import atomic_path
@@ -46,7 +52,13 @@ def register(sub) -> None:
         default=None,
         help="search up to this speed (default 108 km/h)",
     )
-    p.add_argument("--plot", default=None, metavar="FILE", help="chart of speed against roughness")
+    p.add_argument(
+        "--plot",
+        default=None,
+        metavar="FILE",
+        type=figure_file,
+        help="chart of speed against roughness",
+    )
     p.add_argument("--csv", default=None, metavar="FILE", help="write the table as CSV")
     p.add_argument(
         "--verify", action="store_true", help="time-domain check of the first 6 W speed found"

@@ -10,6 +10,7 @@ import numpy as np
 from tracksusp.commands._common import (
     add_command,
     add_design_argument,
+    figure_file,
     load_design_arg,
     print_json,
 )
@@ -67,7 +68,13 @@ def register(sub) -> None:
         "--phi0-deg", type=float, default=None, metavar="DEG", help="initial pitch (degrees)"
     )
     p.add_argument("--csv", metavar="FILE", default=None, help="write every signal as CSV")
-    p.add_argument("--plot", metavar="FILE", default=None, help="write pitch/bounce/driver figure")
+    p.add_argument(
+        "--plot",
+        metavar="FILE",
+        default=None,
+        type=figure_file,
+        help="write pitch/bounce/driver figure",
+    )
     p.add_argument("--json", action="store_true", help="machine-readable summary")
 
 

@@ -8,6 +8,7 @@ import sys
 from tracksusp.commands._common import (
     add_command,
     add_design_argument,
+    figure_file,
     load_design_arg,
     parse_range,
     print_json,
@@ -92,6 +93,7 @@ def register(sub) -> None:
         "--plot",
         default=None,
         metavar="FILE",
+        type=figure_file,
         help="also draw the first metric against speed (or the first parameter)",
     )
     ex = p.add_mutually_exclusive_group()
