@@ -5,8 +5,11 @@ pairs **as they finish** (any order); the caller puts them back in case order, s
 not depend on the executor. Cases are sent in chunks (several cases per task) to keep the task
 overhead small for fast cases.
 
-Process pools: the workers ignore SIGINT, so a Ctrl-C reaches only the parent, which stops
-submitting, cancels what has not started and keeps what has finished. The function and the cases
+Process pools (:func:`process_pool`): the workers ignore SIGINT, so a Ctrl-C reaches only the
+parent, which keeps what has finished and then terminates the workers at once
+(:func:`stop_pool`: a running case is abandoned, not waited for). On Linux every worker also
+asks the kernel for SIGTERM when its parent dies (``PR_SET_PDEATHSIG``), so a killed parent
+never leaves workers running. The function and the cases
 must be picklable (module-level functions; no lambdas). Dask pickles with cloudpickle, so
 lambdas work there.
 """
@@ -22,7 +25,16 @@ from typing import Any
 
 from tracksusp.errors import DesignError
 
-__all__ = ["EXECUTORS", "available_workers", "chunked", "run_map", "resolve_executor"]
+__all__ = [
+    "EXECUTORS",
+    "available_workers",
+    "chunked",
+    "run_map",
+    "resolve_executor",
+    "process_pool",
+    "stop_pool",
+    "worker_init",
+]
 
 #: Executor names understood by :func:`run_map`.
 EXECUTORS = ("serial", "process", "dask")
@@ -55,8 +67,53 @@ def _run_chunk(func: Callable, chunk: list) -> list[tuple[int, Any]]:
     return [(index, func(item)) for index, item in chunk]
 
 
-def _ignore_sigint() -> None:  # pragma: no cover - runs in the worker processes
+def _die_with_parent(parent: int) -> None:  # pragma: no cover - runs in the workers
+    """Ask Linux for SIGTERM when the parent process dies; exit now if it already has."""
+    try:
+        import ctypes  # standard library; only Linux has prctl
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGTERM, 0, 0, 0)  # PR_SET_PDEATHSIG = 1
+    except (OSError, AttributeError):
+        pass
+    if os.getppid() != parent:  # the parent died before prctl took effect
+        os._exit(1)
+
+
+def worker_init(
+    parent: int, initializer: Callable | None = None, initargs=()
+) -> None:  # pragma: no cover
+    """Initializer of every tracksusp worker process: ignore SIGINT (the parent handles
+    Ctrl-C), die with the parent, then run ``initializer(*initargs)``."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _die_with_parent(parent)
+    if initializer is not None:
+        initializer(*initargs)
+
+
+def process_pool(
+    workers: int, initializer: Callable | None = None, initargs=()
+) -> ProcessPoolExecutor:
+    """A process pool whose workers ignore SIGINT and die with this process
+    (:func:`worker_init`)."""
+    return ProcessPoolExecutor(
+        max_workers=workers, initializer=worker_init, initargs=(os.getpid(), initializer, initargs)
+    )
+
+
+def stop_pool(pool: ProcessPoolExecutor) -> None:
+    """Stop ``pool`` now: cancel what has not started and terminate the workers (a running
+    case is abandoned). ``ProcessPoolExecutor`` has no public way to do the second on Python
+    3.11 (3.14 adds ``terminate_workers``): its worker table is read directly."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in procs:
+        try:
+            proc.terminate()
+        except (OSError, AttributeError):
+            pass
+    for proc in procs:
+        proc.join(timeout=2.0)
 
 
 def resolve_executor(executor: str | None, workers: int | None, client: Any, n_cases: int):
@@ -143,15 +200,20 @@ def run_map(
         return
     if executor == "process":
         chunks = chunked(indexed, _chunk_size(len(items), workers, chunksize))
-        pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint)
+        pool = process_pool(workers)
+        finished = False
         try:
             pending = {pool.submit(_run_chunk, func, c) for c in chunks}
             while pending:
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
                 for fut in done:
                     yield from fut.result()
+            finished = True
         finally:
-            pool.shutdown(wait=True, cancel_futures=True)
+            if finished:
+                pool.shutdown(wait=True)
+            else:  # Ctrl-C, an error, or the caller closed the generator: stop at once
+                stop_pool(pool)
         return
     # dask
     dclient, owned = _dask_client(client)

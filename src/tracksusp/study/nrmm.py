@@ -30,8 +30,7 @@ import importlib.resources
 import math
 import os
 import re
-import signal
-from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -44,7 +43,7 @@ from tracksusp.errors import DesignError, check_positive
 from tracksusp.metrics import absorbed_power
 from tracksusp.road.crg import CrgRoad
 from tracksusp.sim import simulate as _simulate
-from tracksusp.study.executors import resolve_executor, run_map
+from tracksusp.study.executors import process_pool, resolve_executor, run_map, stop_pool
 from tracksusp.study.limits import SpeedLimit, crossing_grid, first_crossing
 from tracksusp.vehicle import GRAVITY, Vehicle
 
@@ -341,7 +340,6 @@ def _init_drive_worker(vehicle, courses, options) -> None:  # pragma: no cover -
     """Pool initializer of the ``"drives"`` schedule: the vehicle and courses are sent once
     per worker (a vehicle pickles to megabytes), the drives then only name a course and a
     speed."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
     _WORKER.update(vehicle=vehicle, courses=courses, options=options)
 
 
@@ -354,8 +352,8 @@ def _drive_pool_searches(vehicle, courses, speed_range, xtol, n_grid, options, w
     """The ``"drives"`` schedule: one search thread per course, drives on a process pool."""
     order = sorted(range(len(courses)),
                    key=lambda i: -_drive_cost(vehicle, courses[i], speed_range[0]))  # fmt: skip
-    with ProcessPoolExecutor(max_workers=workers, initializer=_init_drive_worker,
-                             initargs=(vehicle, list(courses), options)) as pool:  # fmt: skip
+    pool = process_pool(workers, _init_drive_worker, (vehicle, list(courses), options))
+    with pool:
 
         def search(i: int) -> SpeedLimit:
             def metric(speed: float) -> float:
@@ -371,7 +369,7 @@ def _drive_pool_searches(vehicle, courses, speed_range, xtol, n_grid, options, w
             except BaseException:
                 for f in futures.values():
                     f.cancel()
-                pool.shutdown(wait=False, cancel_futures=True)
+                stop_pool(pool)
                 raise
 
 
