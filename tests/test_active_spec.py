@@ -180,3 +180,23 @@ def test_cli_compare_bad_road(capsys):
 
     assert main(["compare", "--roads", "nosuch", "--quick"]) == 2
     assert "roads" in capsys.readouterr().err
+
+
+def test_default_actuator_scales_with_the_vehicle():
+    """Without [active], the force limit is 1.3 x the largest static station load per side,
+    an independent sum: the hull weight shared by the stations by statics (the loads add up to
+    m·g per side pair)."""
+    from tracksusp.active.spec import DEFAULT_FORCE_FACTOR, default_actuator
+    from tracksusp.design import load_design
+    from tracksusp.vehicle import GRAVITY
+
+    for name in ("m113", "marder"):
+        v = load_design(name).vehicle
+        act = default_actuator(v)
+        n = v.n_stations
+        # the largest station load lies between the mean share and twice it
+        share = v.sprung_mass * GRAVITY / (2 * n)
+        assert share < act.force_limit / DEFAULT_FORCE_FACTOR < 2 * share
+        assert act.stations == tuple(range(1, n + 1))
+    heavy, light = (default_actuator(load_design(n).vehicle) for n in ("marder", "m113"))
+    assert heavy.force_limit > 2.5 * light.force_limit  # 25 t against 7.8 t

@@ -60,6 +60,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from tracksusp.active.cost import TERMS, CostWeights
 from tracksusp.active.lqg import LQG
 from tracksusp.active.lqr import LQR
@@ -68,6 +70,7 @@ from tracksusp.active.qp_solvers import SOLVERS
 from tracksusp.active.skyhook import Skyhook
 from tracksusp.controller import ActuatorSpec, Controller, Passive
 from tracksusp.errors import DesignError
+from tracksusp.linear import linear_model
 
 __all__ = [
     "ControllerSpec",
@@ -192,13 +195,21 @@ def parse_active_section(table, keypath: str, base_dir, vehicle) -> ActuatorSpec
     return ActuatorSpec(stations, force, bw, rep)
 
 
+#: Default actuator force limit as a multiple of the largest static station load (per side).
+DEFAULT_FORCE_FACTOR = 1.3
+
+
 def default_actuator(vehicle) -> ActuatorSpec:
     """The actuators used when a design has no ``[active]`` section (assumption).
 
-    An actuator at every station, 10 kN per actuator (about 1.3 times the static station
-    load of the M113), a 10 Hz first-order lag, replacing the passive dampers.
+    An actuator at every station, a force limit of :data:`DEFAULT_FORCE_FACTOR` times the
+    largest static station load per side (the linear static equilibrium: 10.3 kN for the M113,
+    28.0 kN for the 25 t Marder; a fixed limit sized for one vehicle saturates a heavier one
+    at every step), a 10 Hz first-order lag, replacing the passive dampers.
     """
-    return ActuatorSpec(tuple(range(1, vehicle.n_stations + 1)), 10.0e3, 10.0, True)
+    loads = linear_model(vehicle).static_equilibrium().force
+    force = DEFAULT_FORCE_FACTOR * float(np.max(loads))
+    return ActuatorSpec(tuple(range(1, vehicle.n_stations + 1)), force, 10.0, True)
 
 
 def _split(design) -> tuple:
