@@ -184,3 +184,41 @@ def test_cli_resume_on_a_foreign_csv_exits_2_and_keeps_it(tmp_path, capsys):
 def test_sweep_output_that_is_a_folder_is_refused(tmp_path):
     with pytest.raises(DesignError, match="folder"):
         run_cases(functools.partial(_square), make_cases({"x": [1]}), out=tmp_path)
+
+
+# ---------------------------------------------------------------------------------------------
+# physical sanity of a design (issue 12: garbage accepted with exit 0)
+# ---------------------------------------------------------------------------------------------
+def _m113_text() -> str:
+    return design_path("m113").read_text()
+
+
+def test_all_stations_ahead_of_the_cg_are_refused():
+    text = _m113_text()
+    for old, new in (("x = 1.3085", "x = 4.3085"), ("x = 0.6415", "x = 3.6415"),
+                     ("x = -0.0255", "x = 2.9745"), ("x = -0.692", "x = 2.308"),
+                     ("x = -1.3585", "x = 1.6415")):  # fmt: skip
+        text = text.replace(old, new, 1)
+    with pytest.raises(DesignError, match="behind the centre of gravity"):
+        loads_design(text)
+
+
+def test_springs_too_weak_for_the_hull_are_refused():
+    """133 N/m instead of 133 kN/m: the linear rest state would sink the hull ~58 m
+    (m·g / Σ2C), far beyond any travel; the check names the springs, the pitch and the
+    compression."""
+    text = _m113_text().replace("stiffness = 133.0e3", "stiffness = 133.0", 1)
+    with pytest.raises(DesignError, match="springs that carry the hull"):
+        loads_design(text)
+
+
+def test_stations_bunched_together_are_refused():
+    """Five stations within 4 µm of each other: the pitch stiffness Σ2C·x² all but vanishes, a
+    pitch mode near 0 Hz."""
+    text = _m113_text()
+    for old, new in (("x = 1.3085", "x = 0.000002"), ("x = 0.6415", "x = 0.000001"),
+                     ("x = -0.0255", "x = 0.0"), ("x = -0.692", "x = -0.000001"),
+                     ("x = -1.3585", "x = -0.000002")):  # fmt: skip
+        text = text.replace(old, new, 1)
+    with pytest.raises(DesignError, match="0.1 Hz"):
+        loads_design(text)

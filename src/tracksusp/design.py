@@ -27,9 +27,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from tracksusp.active.spec import ControllerSpec, parse_active_section, parse_controllers_section
 from tracksusp.controller import ActuatorSpec
 from tracksusp.errors import DesignError
+from tracksusp.linear.model import linear_model
+from tracksusp.linear.modes import modes
 from tracksusp.road import RoadCase, parse_roads_section
 from tracksusp.running_gear import ArmMasses, arm_vehicle
 from tracksusp.study.settings import parse_study_section
@@ -636,6 +640,51 @@ def loads_design(text: str, source: str = "<string>", base_dir: Path | None = No
 _DESIGN_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]{0,63}")
 
 
+#: Physical sanity limits of a design (see :func:`check_vehicle_physics`).
+MAX_STATIC_PITCH_DEG = 10.0
+MAX_STATIC_COMPRESSION = 0.5  # m
+MIN_MODE_HZ = 0.1
+
+
+def check_vehicle_physics(vehicle: Vehicle) -> None:
+    """Refuse a vehicle that validates field by field but cannot stand or ride.
+
+    Raises
+    ------
+    DesignError
+        Every station on one side of the centre of gravity (the hull tips over); springs too
+        weak for the hull (static pitch beyond :data:`MAX_STATIC_PITCH_DEG` or a spring
+        compressed more than :data:`MAX_STATIC_COMPRESSION` at rest, from the linear static
+        equilibrium); a mode below :data:`MIN_MODE_HZ` (stations bunched together).
+    """
+    xs = vehicle.x
+    if xs.min() >= 0.0 or xs.max() <= 0.0:
+        raise DesignError(
+            "vehicle.stations.x",
+            [float(x) for x in xs],
+            "stations both ahead of and behind the centre of gravity (all on one side: the "
+            "hull would tip over)",
+        )
+    rest = linear_model(vehicle).static_equilibrium()
+    pitch = math.degrees(float(rest.q[1]))
+    squeeze = float(np.max(rest.compression))
+    if abs(pitch) > MAX_STATIC_PITCH_DEG or squeeze > MAX_STATIC_COMPRESSION:
+        raise DesignError(
+            "vehicle.stations.stiffness",
+            [float(c) for c in vehicle.stiffness],
+            f"springs that carry the hull: at rest it would pitch {pitch:.1f}° with a spring "
+            f"compressed {squeeze:.3g} m (limits {MAX_STATIC_PITCH_DEG:g}°, "
+            f"{MAX_STATIC_COMPRESSION:g} m)",
+        )
+    for mode in modes(vehicle):
+        if mode.frequency_hz < MIN_MODE_HZ:
+            raise DesignError(
+                "vehicle.stations",
+                f"a {mode.name} mode at {mode.frequency_hz:.3g} Hz",
+                f"every mode above {MIN_MODE_HZ:g} Hz (stations spread along the hull)",
+            )
+
+
 def _from_document(doc: dict, base_dir: Path, source: str) -> Design:
     _no_unknown(doc, _TOP_KEYS, "")
     meta = _table(doc, "design", "", required=False) or {}
@@ -652,6 +701,7 @@ def _from_document(doc: dict, base_dir: Path, source: str) -> Design:
     if not isinstance(description, str):
         raise DesignError("design.description", description, "a string")
     vehicle, running_gear = _parse_vehicle(doc, name)
+    check_vehicle_physics(vehicle)
     texts = {}
     for key, what in (("assumptions", "why it is assumed"), ("sources", "where it comes from")):
         table = doc.get(key, {})
