@@ -222,3 +222,23 @@ def test_stations_bunched_together_are_refused():
         text = text.replace(old, new, 1)
     with pytest.raises(DesignError, match="0.1 Hz"):
         loads_design(text)
+
+
+def test_a_hull_that_flips_is_a_numerical_failure_not_numbers(capsys):
+    """An initial pitch of 1e6° and class H at 500 km/h were printed as results (r.m.s.
+    1,000,440°; 701° of pitch): beyond ±45° the run is refused, naming the angle and time."""
+    import math
+
+    import tracksusp
+    from tracksusp.errors import NumericalError
+    from tracksusp.road import Iso8608Road
+
+    v = tracksusp.m113()
+    with pytest.raises(NumericalError, match="beyond ±45°"):  # an AttitudeError
+        tracksusp.simulate(v, None, 10.0, 2.0, "nonlinear", phi0=math.radians(1e6))
+    with pytest.raises(NumericalError, match="pitched"):
+        tracksusp.simulate(v, Iso8608Road("H", 3000.0, seed=1), 500 / 3.6, 5.0, "nonlinear")
+    rc = main(["simulate", "--road", "iso:H", "--speed-kmh", "500", "--duration", "5",
+               "--model", "nonlinear"])  # fmt: skip
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 3 and len(err) == 1 and "45°" in err[0]

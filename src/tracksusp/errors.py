@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 __all__ = [
+    "AttitudeError",
     "DesignError",
     "NumericalError",
     "check_finite",
@@ -69,6 +70,18 @@ class NumericalError(RuntimeError):
         if time is not None:
             message = f"{message} (at t = {time:.6g} s)"
         super().__init__(message)
+
+
+class AttitudeError(NumericalError):
+    """A simulated hull pitched or rolled beyond ±45°: its numbers would mislead.
+
+    ``trajectory`` holds the run, for callers whose metric is defined even then (a shock
+    peak over an obstacle is certainly above its limit).
+    """
+
+    def __init__(self, message: str, time: float | None = None, trajectory=None):
+        super().__init__(message, time)
+        self.trajectory = trajectory
 
 
 def _short_repr(value: Any, limit: int = 60) -> str:

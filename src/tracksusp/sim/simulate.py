@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from tracksusp.controller import Controller, Passive
-from tracksusp.errors import DesignError, check_choice, check_positive
+from tracksusp.errors import AttitudeError, DesignError, check_choice, check_positive
 from tracksusp.geometry import hull_geometry
 from tracksusp.road import corner_excitation
 from tracksusp.signals import canonical
@@ -183,7 +183,7 @@ def simulate(
         track=track,
     )
     if not run.passive:
-        return run.loop(t_wall).run()
+        return check_attitude(run.loop(t_wall).run())
     runner, N = run.runner, run.n_samples
     X = np.empty((runner.n_x, N + 1), order="F")
     X[:, 0] = run.x0
@@ -196,7 +196,35 @@ def simulate(
     meta.update(runner.meta())
     meta["wall_time"] = _time.perf_counter() - t_wall
     meta["real_time_factor"] = N * run.dt / max(meta["wall_time"], 1e-12)
-    return Trajectory(np.arange(N + 1) * run.dt, runner.all_names, Y, meta)
+    return check_attitude(Trajectory(np.arange(N + 1) * run.dt, runner.all_names, Y, meta))
+
+
+#: Largest hull attitude a result may show (rad): beyond it the hull has flipped or the
+#: small-travel suspension model no longer describes it, and numbers would mislead.
+MAX_ATTITUDE = math.pi / 4
+
+
+def check_attitude(traj: Trajectory) -> Trajectory:
+    """Return ``traj``, or raise when its pitch or roll goes beyond ±45° (:data:`MAX_ATTITUDE`).
+
+    Raises
+    ------
+    AttitudeError
+        A :class:`~tracksusp.errors.NumericalError` with the angle reached, the time and the
+        trajectory, instead of printing numbers of a hull that flipped
+        (the speed, roughness or initial state is outside what the model describes).
+    """
+    for name, what in (("phi", "pitched"), ("psi", "rolled")):
+        if name in traj.signals:
+            a = np.abs(np.asarray(traj[name]))
+            k = int(np.argmax(a))
+            if a[k] > MAX_ATTITUDE:
+                raise AttitudeError(
+                    f"the hull {what} {math.degrees(a[k]):.3g}° (beyond ±45°)",
+                    time=float(traj.t[k]),
+                    trajectory=traj,
+                )
+    return traj
 
 
 def closed_loop(

@@ -39,7 +39,7 @@ import pandas as pd
 from scipy.signal import butter, sosfilt
 
 from tracksusp.design import as_design
-from tracksusp.errors import DesignError, check_positive
+from tracksusp.errors import AttitudeError, DesignError, check_positive
 from tracksusp.metrics import absorbed_power
 from tracksusp.road.crg import CrgRoad
 from tracksusp.sim import simulate as _simulate
@@ -165,6 +165,15 @@ def _options(vehicle: Vehicle, wheels: str | None, envelope: bool, track: bool |
     }
 
 
+def _drive(vehicle, course, speed, duration, dt, start, options):
+    """One drive over ``course``; a hull that flips (beyond ±45°) still gives its record, whose
+    metric is then far above any limit (the search reads it as exceeded)."""
+    try:
+        return _simulate(vehicle, course.road, speed, duration, dt=dt, start=start, **options)
+    except AttitudeError as exc:
+        return exc.trajectory
+
+
 def ride_course_power(
     vehicle: Vehicle,
     course: NrmmCourse,
@@ -189,10 +198,9 @@ def ride_course_power(
     t_in = (u0 - start - driver_x) / speed
     duration = (u1 - start - driver_x) / speed
     duration = math.ceil(duration / dt) * dt
-    traj = _simulate(
-        vehicle, course.road, speed, duration, dt=dt, start=start,
-        **_options(vehicle, wheels, envelope, track),
-    )  # fmt: skip
+    traj = _drive(
+        vehicle, course, speed, duration, dt, start, _options(vehicle, wheels, envelope, track)
+    )
     return absorbed_power(traj.t, traj[f"acc_{vehicle.driver.name}"], settle=t_in)
 
 
@@ -214,10 +222,9 @@ def obstacle_shock(
     start = a - 2.0 - float(x.max())
     duration = (b + 2.0 - float(x.min()) - start) / speed + 0.5
     duration = math.ceil(duration / dt) * dt
-    traj = _simulate(
-        vehicle, course.road, speed, duration, dt=dt, start=start,
-        **_options(vehicle, wheels, envelope, track),
-    )  # fmt: skip
+    traj = _drive(
+        vehicle, course, speed, duration, dt, start, _options(vehicle, wheels, envelope, track)
+    )
     sos = butter(2, SHOCK_FILTER_HZ, fs=1.0 / dt, output="sos")
     acc = sosfilt(sos, traj[f"acc_{vehicle.driver.name}"])
     return float(np.max(np.abs(acc)) / GRAVITY)
