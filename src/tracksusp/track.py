@@ -114,24 +114,9 @@ class Track:
         )
 
 
-def shoe_bridging(height, dx: float, shoe_pitch: float) -> np.ndarray:
-    """Road under the belt: the running maximum of ``height`` over a shoe of ``shoe_pitch``.
-
-    Parameters
-    ----------
-    height : array_like, shape (n,)
-        Profile on a uniform grid of step ``dx`` (m).
-    dx : float
-        Grid step (m).
-    shoe_pitch : float
-        Shoe length p (m); 0 returns the heights.
-
-    Returns
-    -------
-    numpy.ndarray, shape (n,)
-        ``max over |ξ − x| ≤ p/2 of h(ξ)`` (ends held).
-    """
-    return bridged_heights(height, dx, shoe_pitch)
+#: Road under the belt: the running maximum of a profile over a shoe (the one
+#: implementation is :func:`tracksusp.road.envelope.bridged_heights`).
+shoe_bridging = bridged_heights
 
 
 def with_track_tension(vehicle: Vehicle, track: Track) -> Vehicle:

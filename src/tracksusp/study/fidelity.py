@@ -24,15 +24,14 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-import numpy as np
 import pandas as pd
 
 from tracksusp.design import as_design
 from tracksusp.errors import DesignError
-from tracksusp.linear.phasor import road_phasors
 from tracksusp.ride import ride_metrics
 from tracksusp.road import HalfRound, Iso8608Road, RoadCase, SineRoad
 from tracksusp.sim import simulate
+from tracksusp.study.compare import pitch_resonance_speed
 from tracksusp.study.ride_speed import ride_limited_speed, time_domain_evaluator
 
 __all__ = ["Rung", "RUNGS", "fidelity_ladder", "available_rungs", "default_fidelity_roads"]
@@ -87,15 +86,9 @@ def available_rungs(vehicle) -> tuple[Rung, ...]:
     return tuple(out)
 
 
-def _pitch_resonance_speed(vehicle, wavelength: float) -> float:
-    speeds = np.linspace(1.0, 40.0, 1561)
-    H = road_phasors(vehicle, ["pitch"], speeds, wavelength)["pitch"]
-    return float(speeds[np.nanargmax(np.abs(H))])
-
-
 def default_fidelity_roads(design) -> list[tuple[str, object, float, float, float]]:
     """``(label, road, speed m/s, duration s, settle s)`` of the ladder's roads: the design's
-    sine road at its linear pitch resonance, ISO 8608 classes C, D and E (at 40, 30 and
+    sine road at its pitch resonance speed (the pitch mode's, as in the comparison), ISO 8608 classes C, D and E (at 40, 30 and
     15 km/h; the design's realisations where it has them), and the
     design's obstacle (else a 0.15 m half-round) at 20 km/h -- as a bare obstacle, so that
     the envelope rung, not the road, makes the wheel-centre path."""
@@ -116,7 +109,7 @@ def default_fidelity_roads(design) -> list[tuple[str, object, float, float, floa
         HalfRound(0.15, 10.0),
     )
     bump = dataclasses.replace(bump, wheel_radius=0.0)
-    v_res = _pitch_resonance_speed(v, sine.wavelength)
+    v_res = pitch_resonance_speed(v, sine.wavelength)
     h = sine.h
     return [
         (f"sine h = {h:g} m, a = {sine.wavelength:g} m at {3.6 * v_res:.1f} km/h (pitch resonance)",
