@@ -17,6 +17,8 @@ module                             contents
 :mod:`~tracksusp.active.lqg`       ``LQG`` (Kalman filter on realistic sensors)
 :mod:`~tracksusp.active.mpc`       ``MPC`` (CasADi QP solvers or the dual active-set solver)
 :mod:`~tracksusp.active.spec`      design-file sections ``[active]``, ``[controllers]``
+:mod:`~tracksusp.active.systems`   the linear controllers as python-control systems
+:mod:`~tracksusp.active.margins`   ``closed_loop_stability``, ``loop_margins`` (any vehicle)
 =================================  ==========================================================
 
 The comparison of these controllers (:func:`tracksusp.compare`) and the ride-limited speed with
@@ -26,9 +28,11 @@ active suspension are studies: :mod:`tracksusp.study.compare`, :mod:`tracksusp.s
 from tracksusp.active.cost import CostWeights
 from tracksusp.active.lqg import LQG
 from tracksusp.active.lqr import LQR
+from tracksusp.active.margins import closed_loop_stability, loop_margins
 from tracksusp.active.mpc import MPC
 from tracksusp.active.skyhook import Skyhook
 from tracksusp.active.spec import build_controller, controllers_for
+from tracksusp.active.systems import controller_system, plant_system
 from tracksusp.controller import ActuatorSpec, Controller, Measurement, Passive
 
 __all__ = [
@@ -43,4 +47,8 @@ __all__ = [
     "CostWeights",
     "build_controller",
     "controllers_for",
+    "controller_system",
+    "plant_system",
+    "closed_loop_stability",
+    "loop_margins",
 ]
