@@ -413,3 +413,20 @@ def test_broken_loop_refuses_unknown_command(vehicle):
     c = LQR(vehicle, ACT_IDEAL, dt=DT)
     with pytest.raises(tracksusp.errors.DesignError, match="u_cmd"):
         broken_loop(c, "u_cmd[3]", vehicle)
+
+
+def test_roll_model_margins_are_left_right_symmetric(vehicle):
+    """The M113 is left–right symmetric: in the roll model the loop broken at the left
+    actuator of a station has the margins of the right one (different loops, mirrored)."""
+    sk = Skyhook(vehicle, c_sky=20e3, dofs=("bounce", "pitch", "roll"))
+    res = loop_margins(sk, vehicle)
+    by = {m.input: m for m in res.margins}
+    assert len(by) == 2 * len(sk.actuator.stations)
+    for st in sk.actuator.stations:
+        left, right = by[f"u_cmdL[{st}]"], by[f"u_cmdR[{st}]"]
+        for f in ("gain_margin", "phase_margin_deg", "disk_margin", "peak_sensitivity"):
+            a, b = getattr(left, f), getattr(right, f)
+            assert a == pytest.approx(b, rel=1e-9) or (math.isinf(a) and math.isinf(b)), f
+    # and a roll loop is not a pitch loop: the rolled loop differs from the 2-DOF one
+    flat = loop_margins(Skyhook(vehicle, c_sky=20e3), vehicle)
+    assert flat.margins[0].disk_margin != pytest.approx(by["u_cmdL[1]"].disk_margin, rel=1e-3)

@@ -396,19 +396,21 @@ def broken_loop(
     command: str,
     vehicle: Vehicle,
     continuous: bool = False,
+    speed: float | None = None,
 ) -> control.StateSpace:
     """The loop transfer ``L`` at ``command`` (``u_cmd[i]``), the other loops closed.
 
     Negative-feedback convention: with ``H`` the transfer from the plant's command input to
     the controller's command output (loop ``command`` open), ``L = −H`` and the closed loop
-    is ``1/(1 + L)``. The road is zero.
+    is ``1/(1 + L)``. The road is zero. ``speed``: of an LQG's filter (default
+    :data:`DEFAULT_SPEED`).
 
     Returns
     -------
     control.StateSpace
         SISO, input ``command``, output ``L``.
     """
-    plant, ctrl = _parts(controller, vehicle, None, continuous)
+    plant, ctrl = _parts(controller, vehicle, speed, continuous)
     cmds = list(ctrl.output_labels)
     if command not in cmds:
         raise DesignError("command", command, "one of " + ", ".join(cmds))
@@ -438,8 +440,12 @@ def _grid(dt: float, omega) -> np.ndarray:
 
 
 def _response(L: control.StateSpace, w) -> np.ndarray:
-    """``L`` on the imaginary axis / unit circle at ``w`` (rad/s), from the state space."""
-    return np.asarray(L.frequency_response(np.atleast_1d(w)).complex).ravel()
+    """``L`` on the imaginary axis (continuous) or the unit circle (``z = e^{jω dt}``) at the
+    frequencies ``w`` (rad/s), from the state space."""
+    w = np.atleast_1d(np.asarray(w, dtype=float))
+    dt = float(L.dt or 0.0)
+    s = np.exp(1j * w * dt) if dt else 1j * w
+    return np.asarray(L(s), dtype=complex).ravel()
 
 
 def _roots(f, w: np.ndarray, values: np.ndarray) -> list[float]:
@@ -490,11 +496,9 @@ def crossings(L: control.StateSpace, omega: np.ndarray):
     wgc_all = _roots(lambda x: abs(H(x)) - 1.0, omega, np.abs(Hw) - 1.0)
     wpc_all = _roots(lambda x: H(x).imag, omega, Hw.imag)
     h_pc = [H(x) for x in wpc_all]
-    ends = [(0.0, complex(np.real(np.asarray(L.dcgain()).ravel()[0])))]
+    ends = [(0.0, complex(np.real(H(0.0))))]
     if dt:
-        z = -1.0
-        h_ny = complex(np.real(np.asarray(L(z)).ravel()[0]))
-        ends.append((math.pi / dt, h_ny))
+        ends.append((math.pi / dt, complex(np.real(H(math.pi / dt)))))
     pc = [(x, h) for x, h in zip(wpc_all, h_pc, strict=True) if h.real < 0]
     pc += [(x, h) for x, h in ends if h.real < 0 and np.isfinite(h.real)]
     if pc:
@@ -545,12 +549,13 @@ def loop_margins(
     vehicle: Vehicle,
     omega=None,
     continuous: bool = False,
+    speed: float | None = None,
 ) -> LoopMargins:
     """Loop-at-a-time gain, phase and disk margins at each actuator command.
 
     Parameters
     ----------
-    controller : LQR, LQG (filter at :data:`DEFAULT_SPEED`) or Skyhook
+    controller : LQR, LQG or Skyhook
     vehicle : Vehicle
         The vehicle driven: the nominal one or a load case.
     omega : array_like, optional
@@ -560,18 +565,20 @@ def loop_margins(
         grid values.
     continuous : bool
         Skyhook only: the continuous law on the continuous plant.
+    speed : float, optional
+        Speed (m/s) of an LQG's filter (default :data:`DEFAULT_SPEED`); no effect otherwise.
 
     Returns
     -------
     LoopMargins
     """
-    stab = closed_loop_stability(controller, vehicle, None, continuous)
-    plant, ctrl = _parts(controller, vehicle, None, continuous)
+    stab = closed_loop_stability(controller, vehicle, speed, continuous)
+    plant, ctrl = _parts(controller, vehicle, speed, continuous)
     dt = float(ctrl.dt or 0.0)
     w = _grid(dt, omega)
     margins = []
     for cmd in ctrl.output_labels:
-        L = broken_loop(controller, cmd, vehicle, continuous)
+        L = broken_loop(controller, cmd, vehicle, continuous, speed)
         margins.append(_margin(L, cmd, w))
     return LoopMargins(
         controller=stab.controller,
