@@ -19,7 +19,7 @@ import scipy.optimize
 from scipy.optimize import linear_sum_assignment
 
 import tracksusp
-from tracksusp.active import LQG, LQR, Skyhook
+from tracksusp.active import LQG, LQR, MPC, Skyhook
 from tracksusp.active.margins import (
     broken_loop,
     closed_loop,
@@ -27,6 +27,7 @@ from tracksusp.active.margins import (
     loop_margins,
 )
 from tracksusp.active.model import design_model
+from tracksusp.active.preview import road_preview
 from tracksusp.active.systems import (
     actuator_system,
     controller_system,
@@ -430,3 +431,26 @@ def test_roll_model_margins_are_left_right_symmetric(vehicle):
     # and a roll loop is not a pitch loop: the rolled loop differs from the 2-DOF one
     flat = loop_margins(Skyhook(vehicle, c_sky=20e3), vehicle)
     assert flat.margins[0].disk_margin != pytest.approx(by["u_cmdL[1]"].disk_margin, rel=1e-3)
+
+
+def test_mpc_linear_region_is_its_first_move(vehicle, payload):
+    """The MPC's unconstrained system is −K X: the first move of its QP (solved by the MPC)
+    for a small state on a flat road, where no limit binds (Riccati terminal cost: the
+    finite-horizon optimum is the infinite-horizon one). Its loop on the payload vehicle is
+    eig(Φ' − Γ'K)."""
+    mpc = MPC(vehicle, ACT_LAG, dt=DT, horizon=20)
+    sys = controller_system(mpc)
+    rng = np.random.default_rng(5)
+    speed = 8.0
+    rp = road_preview(
+        mpc.model.corner_x, speed, DT, mpc.preview, np.zeros(mpc.model.n_w, dtype=int)
+    )
+    n_xi = rp.n_xi
+    for _ in range(3):
+        X = rng.normal(size=mpc.model.n_x) * np.r_[2e-3, 2e-3, 1e-2, 1e-2, np.full(5, 100.0)]
+        U, _ = mpc.plan(X, np.zeros(n_xi), speed)
+        u = np.asarray(sys.D) @ X
+        assert np.abs(U[0] - u).max() <= 1e-6 * np.abs(u).max()
+    m = design_model(payload, ACT_LAG, DT)
+    res = closed_loop_stability(mpc, payload)
+    assert _match(res.poles, np.linalg.eigvals(m.Phi - m.Gamma @ mpc.K)) < 1e-9

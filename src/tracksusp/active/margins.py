@@ -105,7 +105,7 @@ def closed_loop(
 
     Parameters
     ----------
-    controller : LQR, LQG or Skyhook
+    controller : LQR, LQG, Skyhook or MPC (its unconstrained law)
     vehicle : Vehicle
         The vehicle driven (the controller's own, or a load case of it).
     speed : float, optional
@@ -279,7 +279,9 @@ def closed_loop_stability(
 
     Parameters
     ----------
-    controller : LQR, LQG or Skyhook
+    controller : LQR, LQG, Skyhook or MPC
+        An MPC is taken in its linear region (no limit binding):
+        :func:`~tracksusp.active.systems.mpc_unconstrained_system`.
     vehicle : Vehicle
         The vehicle driven: the nominal one or a load case (a changed mass, CG, damper...).
     speed : float, optional
@@ -555,7 +557,7 @@ def loop_margins(
 
     Parameters
     ----------
-    controller : LQR, LQG or Skyhook
+    controller : LQR, LQG, Skyhook or MPC (its unconstrained law)
     vehicle : Vehicle
         The vehicle driven: the nominal one or a load case.
     omega : array_like, optional

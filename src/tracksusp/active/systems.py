@@ -34,6 +34,10 @@ Which controller is which system:
 * :func:`lqg_system` -- a discrete ``StateSpace`` with the Kalman filter's states (the current
   estimator of :class:`~tracksusp.active.lqg.LQG`, noise-free: add the sensor noise to its
   inputs), and the previous command as states when the sensors see it (ideal actuator).
+* :func:`mpc_unconstrained_system` -- the law the MPC runs while no constraint binds: its
+  terminal cost is the discrete Riccati solution, so its first move is the LQR feedback
+  ``−K X`` (plus a road feed-forward that does not move the poles); the MPC itself, with its
+  constraints, is a nonlinear law and has no system here.
 * :func:`skyhook_system` -- the skyhook's linear (active, ideal) limit
   ``u_cmd = −c_sky·v_hull`` as a static gain; the semi-active law itself
   (:func:`~tracksusp.active.skyhook.skyhook_force`, dissipative, clipped) is nonlinear and is
@@ -71,6 +75,7 @@ import numpy as np
 from tracksusp.active.lqg import LQG
 from tracksusp.active.lqr import LQR
 from tracksusp.active.model import design_vehicle
+from tracksusp.active.mpc import MPC
 from tracksusp.active.skyhook import Skyhook, skyhook_force
 from tracksusp.controller import ActuatorSpec, Controller
 from tracksusp.errors import DesignError, check_nonnegative
@@ -86,6 +91,8 @@ __all__ = [
     "lqg_system",
     "skyhook_system",
     "skyhook_semiactive_system",
+    "mpc_unconstrained_system",
+    "has_system",
     "command_names",
     "force_names",
 ]
@@ -177,7 +184,10 @@ def plant_system(
         Sampled plant only: take the outputs as the simulator's measurement does, with the
         delivered force held from the previous sample (states ``u_held[i]``, one sample of
         delay of the command). It matters only for outputs with force feedthrough
-        (accelerations, ``force[i]``) and an ideal actuator; :func:`lqg_system` needs it then.
+        (accelerations, ``force[i]``) and an ideal actuator; :func:`lqg_system` needs it then
+        (without it its accelerometer input and its command close an algebraic loop, which
+        ``control.interconnect`` refuses, and the simulator does not have: it measures before
+        the new command is applied).
 
     Returns
     -------
@@ -292,6 +302,33 @@ def lqr_system(
     if saturate:
         return _saturated(D, lqr.dt, lqr.actuator.force_limit, inputs, outputs, name)
     return control.ss([], [], [], D, lqr.dt, inputs=inputs, outputs=outputs, name=name)
+
+
+def mpc_unconstrained_system(mpc: MPC, name: str | None = None) -> control.StateSpace:
+    """The MPC's feedback law with no constraint binding, ``u_cmd = −K X`` (``dt = mpc.dt``).
+
+    The MPC's QP has the discrete-Riccati terminal cost of the same ride cost, so while no
+    force or stroke limit binds its first move is the LQR's (``mpc.K``); the road
+    feed-forward is left out (it does not change the loop). This is the loop whose poles and
+    margins describe the MPC in its linear region; where a limit binds the MPC is nonlinear.
+
+    Returns
+    -------
+    control.StateSpace
+        No states; inputs the design states (and delivered forces ``u[i]`` with a lag);
+        outputs ``u_cmd[i]``.
+    """
+    m = mpc.model
+    return control.ss(
+        [],
+        [],
+        [],
+        -np.asarray(mpc.K),
+        mpc.dt,
+        inputs=_feedback_inputs(m),
+        outputs=command_names(force_names(m.hull)),
+        name=name or mpc.name,
+    )
 
 
 def _saturated(D, dt, limit, inputs, outputs, name):
@@ -442,14 +479,21 @@ def _skyhook_names(sk: Skyhook, vehicle: Vehicle | None) -> tuple[list[str], lis
     return [dot_name(c) for c in coords], ["u" + suffix[c] for c in sk._corners]
 
 
+def has_system(controller) -> bool:
+    """True for the controllers :func:`controller_system` turns into a system (LQR, LQG,
+    Skyhook and subclasses, MPC in its linear region)."""
+    return isinstance(controller, (LQR, LQG, Skyhook, MPC))
+
+
 def controller_system(controller: Controller, speed: float | None = None, **options):
-    """The system of a linear controller: :func:`lqr_system`, :func:`lqg_system` or
-    :func:`skyhook_system` (``options`` go to it).
+    """The system of a linear controller: :func:`lqr_system`, :func:`lqg_system`,
+    :func:`skyhook_system` or, for an MPC, :func:`mpc_unconstrained_system` (``speed``
+    ignored); ``options`` go to it.
 
     Raises
     ------
     DesignError
-        A controller without a linear system (MPC: its constraints make it nonlinear; passive).
+        A controller without a linear system (passive, a controller of your own).
     """
     if isinstance(controller, LQG):
         if speed is None:
@@ -459,8 +503,10 @@ def controller_system(controller: Controller, speed: float | None = None, **opti
         return lqr_system(controller, speed, **options)
     if isinstance(controller, Skyhook):
         return skyhook_system(controller, **options)
+    if isinstance(controller, MPC):
+        return mpc_unconstrained_system(controller, **options)
     raise DesignError(
         "controller",
         getattr(controller, "name", type(controller).__name__),
-        "a linear controller (LQR, LQG or Skyhook)",
+        "a linear controller (LQR, LQG, Skyhook or MPC)",
     )
