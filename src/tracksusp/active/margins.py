@@ -15,15 +15,15 @@ command, so poles and margins are exact for the sampled loop):
     transfer ``L_i`` (negative-feedback convention: the closed loop is ``1/(1 + L_i)``).
     From it: the classical gain and phase margins (python-control's definitions, at crossings
     solved on the exact frequency response: :func:`crossings` says why not the default route
-    of ``control.stability_margins``), the
-    balanced disk margin α (``control.disk_margins`` with skew 0: the largest α for which
-    every simultaneous gain and phase variation ``(1 + α δ/2)/(1 − α δ/2)``, ``|δ| ≤ 1``
-    keeps the loop stable; for a SISO loop ``α = 1/‖S − 1/2‖∞ = 1/‖(S − T)/2‖∞``) with the
-    gain and phase margins it guarantees, and the peaks of the sensitivity ``S = 1/(1 + L_i)`` and complementary
-    sensitivity ``T = L_i/(1 + L_i)`` (``1/‖S‖∞`` is the distance of ``L_i`` from −1).
+    of ``control.stability_margins``), the balanced disk margin α (``control.disk_margins``
+    with skew 0: the largest α for which every simultaneous gain and phase variation
+    ``(1 + α δ/2)/(1 − α δ/2)``, ``|δ| ≤ 1``, keeps the loop stable; for a SISO loop
+    ``α = 1/‖S − 1/2‖∞ = 1/‖(S − T)/2‖∞``) with the gain and phase margins it guarantees, and
+    the peaks of the sensitivity ``S = 1/(1 + L_i)`` and complementary sensitivity
+    ``T = L_i/(1 + L_i)`` (``1/‖S‖∞`` is the distance of ``L_i`` from −1).
 
 Frequencies are in rad/s; for a discrete loop the grid ends just below the Nyquist frequency
-``π/dt``. The margins of a loop whose closed loop is unstable are still computed but carry
+``π/dt`` (which, with ω = 0, is added for the peaks and the disk margin). The margins of a loop whose closed loop is unstable are still computed but carry
 ``closed_loop_stable = False``.
 """
 
