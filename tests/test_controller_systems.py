@@ -16,6 +16,8 @@ import control
 import numpy as np
 import pytest
 import scipy.optimize
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.optimize import linear_sum_assignment
 
 import tracksusp
@@ -324,6 +326,13 @@ def test_margin_bounds_from_sensitivity_peak(vehicle):
             assert lm.disk_gain_margin_db <= abs(lm.gain_margin_db) + 1e-6
             if np.isfinite(lm.phase_margin_deg):
                 assert lm.disk_phase_margin_deg <= abs(lm.phase_margin_deg) + 1e-3
+            # the gain margin by its definition, on the broken loop itself: the loop closed
+            # through k·gm·L is stable for k just below 1 and unstable just above
+            if np.isfinite(lm.gain_margin):
+                L = broken_loop(c, lm.input, vehicle)
+                for k, stable in ((1 - 1e-6, True), (1 + 1e-6, False)):
+                    cl = control.feedback(L * (k * lm.gain_margin), 1)
+                    assert (np.abs(cl.poles()).max() < 1.0) == stable, (c.name, lm.input, k)
         frame = res.to_frame()
         assert list(frame["input"]) == list(controller_system(c, 10.0).output_labels)
 
@@ -334,7 +343,8 @@ def _two_station(a=1.2, C=300e3, m=6000.0, J=7000.0) -> Vehicle:
     return Vehicle("two", m, J, 4000.0, 2.5, st)
 
 
-@pytest.mark.parametrize("c_sky", [5e3, 20e3, 60e3])
+@settings(max_examples=15, deadline=None)
+@given(c_sky=st.floats(min_value=1e3, max_value=1.5e5))
 def test_skyhook_damping_ratio_closed_form(c_sky):
     """Two undamped stations at ±a (bounce and pitch decouple): each corner is a quarter car
     of m/4 on C with a skyhook damper c, so bounce ζ = c/√(C m) at ω = √(4C/m), and pitch
@@ -423,8 +433,8 @@ def test_roll_model_margins_are_left_right_symmetric(vehicle):
     res = loop_margins(sk, vehicle)
     by = {m.input: m for m in res.margins}
     assert len(by) == 2 * len(sk.actuator.stations)
-    for st in sk.actuator.stations:
-        left, right = by[f"u_cmdL[{st}]"], by[f"u_cmdR[{st}]"]
+    for k in sk.actuator.stations:
+        left, right = by[f"u_cmdL[{k}]"], by[f"u_cmdR[{k}]"]
         for f in ("gain_margin", "phase_margin_deg", "disk_margin", "peak_sensitivity"):
             a, b = getattr(left, f), getattr(right, f)
             assert a == pytest.approx(b, rel=1e-9) or (math.isinf(a) and math.isinf(b)), f
