@@ -12,18 +12,52 @@ from matplotlib.figure import Figure
 
 __all__ = ["plot_pitch_acc_history", "plot_pitch_acc_psd", "plot_reductions", "plot_ride_speeds"]
 
+#: Line style per controller: colour, dash pattern and marker differ, so controllers whose
+#: results coincide (an unsaturated MPC is the LQR) stay visible one over the other.
 _STYLE = {
-    "passive": {"color": "0.2", "lw": 1.6},
-    "skyhook": {"color": "tab:green", "lw": 1.0},
-    "lqr": {"color": "tab:blue", "lw": 1.0},
-    "lqr_nopreview": {"color": "tab:cyan", "lw": 1.0},
-    "lqg": {"color": "tab:purple", "lw": 1.0},
-    "mpc": {"color": "tab:red", "lw": 1.0},
+    "passive": {"color": "0.15", "lw": 1.8, "ls": "-", "zorder": 2},
+    "skyhook": {"color": "tab:green", "lw": 1.0, "ls": "-", "zorder": 3},
+    "lqr": {"color": "tab:blue", "lw": 2.6, "ls": "-", "alpha": 0.55, "zorder": 4},
+    "lqr_nopreview": {"color": "tab:cyan", "lw": 1.2, "ls": "-.", "zorder": 5},
+    "lqg": {"color": "tab:purple", "lw": 1.2, "ls": "-.", "zorder": 5},
+    "mpc": {
+        "color": "tab:red",
+        "lw": 1.1,
+        "ls": "--",
+        "marker": "o",
+        "ms": 3.5,
+        "mfc": "none",
+        "zorder": 6,
+    },
 }
+_OTHER = ["-", "--", "-.", ":"]
+#: Bar hatches per controller (bars stay apart in grey-scale prints too).
+_HATCH = {"skyhook": "..", "lqg": "\\\\", "mpc": "xx"}
 
 
-def _style(name: str) -> dict:
-    return _STYLE.get(name, {"lw": 1.0})
+def _style(name: str, k: int = 0) -> dict:
+    return dict(_STYLE.get(name, {"lw": 1.0, "ls": _OTHER[k % 4], "color": f"C{k % 10}"}))
+
+
+def _line_style(name: str, k: int, n_points: int) -> dict:
+    st = _style(name, k)
+    if "marker" in st:
+        st["markevery"] = max(1, n_points // 40)
+    return st
+
+
+def _legend_outside(fig: Figure, ax, ncols: int | None = None) -> None:
+    """The legend below the axes (never over the data)."""
+    handles, labels = ax.get_legend_handles_labels()
+    if handles:
+        fig.legend(
+            handles,
+            labels,
+            loc="outside lower center",
+            ncols=ncols or min(6, len(labels)),
+            fontsize="small",
+            frameon=False,
+        )
 
 
 def plot_pitch_acc_history(runs, title: str = "", t_window: tuple | None = None) -> Figure:
@@ -43,14 +77,15 @@ def plot_pitch_acc_history(runs, title: str = "", t_window: tuple | None = None)
     """
     fig = Figure(figsize=(9, 4), layout="constrained")
     ax = fig.subplots()
-    for r in runs:
-        ax.plot(r.t, r.signals["phi_acc"], label=r.controller, **_style(r.controller))
+    for k, r in enumerate(runs):
+        st = _line_style(r.controller, k, len(r.t))
+        ax.plot(r.t, r.signals["phi_acc"], label=r.controller, **st)
     if t_window is not None:
         ax.set_xlim(*t_window)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("pitch acceleration (rad/s²)")
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="upper right", ncol=3, fontsize="small")
+    _legend_outside(fig, ax)
     ax.set_title(title or (f"{runs[0].road}, {3.6 * runs[0].speed:.0f} km/h" if runs else ""))
     return fig
 
@@ -73,15 +108,21 @@ def plot_pitch_acc_psd(psds: dict, title: str = "", f_max: float = 20.0) -> Figu
     """
     fig = Figure(figsize=(7, 4.5), layout="constrained")
     ax = fig.subplots()
-    for name, (f, p) in psds.items():
+    for k, (name, (f, p)) in enumerate(psds.items()):
         keep = (f > 0) & (f <= f_max)
-        ax.semilogy(f[keep], p[keep], label=name, **_style(name))
+        ax.semilogy(f[keep], p[keep], label=name, **_line_style(name, k, int(keep.sum())))
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("pitch acceleration PSD ((rad/s²)²/Hz)")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize="small")
+    _legend_outside(fig, ax)
     ax.set_title(title)
     return fig
+
+
+_METRIC_LABEL = {
+    "pitch_acc_reduction": "reduction of pitch-acceleration r.m.s.",
+    "absorbed_power_reduction": "reduction of absorbed power at the driver",
+}
 
 
 def plot_reductions(table, metric: str = "pitch_acc_reduction") -> Figure:
@@ -97,7 +138,7 @@ def plot_reductions(table, metric: str = "pitch_acc_reduction") -> Figure:
     df = table[table["controller"] != "passive"]
     cases = list(dict.fromkeys(zip(df["road"], df["speed"], strict=True)))
     names = list(dict.fromkeys(df["controller"]))
-    fig = Figure(figsize=(max(7, 1.3 * len(cases)), 4.5), layout="constrained")
+    fig = Figure(figsize=(max(7, 1.3 * len(cases)), 4.8), layout="constrained")
     ax = fig.subplots()
     width = 0.8 / max(1, len(names))
     x = np.arange(len(cases))
@@ -106,45 +147,100 @@ def plot_reductions(table, metric: str = "pitch_acc_reduction") -> Figure:
         for rd, sp in cases:
             row = df[(df["road"] == rd) & (df["speed"] == sp) & (df["controller"] == n)]
             vals.append(100.0 * float(row[metric].iloc[0]) if len(row) else np.nan)
-        st = _style(n)
-        ax.bar(x + (j - (len(names) - 1) / 2) * width, vals, width, label=n, color=st.get("color"))
-    ax.set_xticks(x, [f"{rd}\n{3.6 * sp:.0f} km/h" for rd, sp in cases], fontsize="small")
+        st = _style(n, j)
+        ax.bar(
+            x + (j - (len(names) - 1) / 2) * width,
+            vals,
+            width,
+            label=n,
+            color=st.get("color"),
+            hatch=_HATCH.get(n),
+            edgecolor="white",
+            lw=0.5,
+        )
+    ax.set_xticks(
+        x,
+        [f"{rd.replace('@', chr(10) + 'at ')}\n{3.6 * sp:.0f} km/h" for rd, sp in cases],
+        fontsize="small",
+    )
     ax.axhline(0.0, color="k", lw=0.8)
-    ax.set_ylabel(metric.replace("_", " ") + " vs passive (%)")
+    ax.set_ylabel(_METRIC_LABEL.get(metric, metric.replace("_", " ")) + "\nagainst passive (%)")
     ax.grid(True, axis="y", alpha=0.3)
-    ax.legend(fontsize="small", ncol=3)
+    _legend_outside(fig, ax)
     return fig
 
 
-def plot_ride_speeds(table) -> Figure:
+def plot_ride_speeds(table, speed_range_kmh: tuple[float, float] | None = None) -> Figure:
     """Ride-limited speed (6 W) per ISO 8608 class and controller
-    (:func:`tracksusp.study.active_speed.active_ride_speeds`); bars not reaching the limit
-    within the searched range are drawn at the range top, hatched."""
+    (:func:`tracksusp.study.active_speed.active_ride_speeds`).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Columns ``road_class``, ``controller``, ``speed_kmh`` and ``status``
+        (``found``/``not_reached``/``exceeded``).
+    speed_range_kmh : (float, float), optional
+        The searched range (km/h). A search that did not reach the limit is drawn as a hatched
+        bar up to the top of the range, labelled "not reached"; one exceeded already at the
+        lowest speed as a hatched bar up to the bottom, labelled "exceeded". Nothing is drawn
+        above the range. Default: the range is unknown and the largest speed found stands for
+        its top.
+    """
     classes = list(dict.fromkeys(table["road_class"]))
     names = list(dict.fromkeys(table["controller"]))
-    fig = Figure(figsize=(7, 4.5), layout="constrained")
+    fig = Figure(figsize=(7, 4.8), layout="constrained")
     ax = fig.subplots()
     width = 0.8 / max(1, len(names))
-    finite = table["speed_kmh"][np.isfinite(table["speed_kmh"])]
-    top = float(finite.max()) * 1.15 if len(finite) else 100.0
+    speeds = np.asarray(table["speed_kmh"], dtype=float)
+    finite = speeds[np.isfinite(speeds)]
+    if speed_range_kmh is not None:
+        lo, top = (float(v) for v in speed_range_kmh)
+    else:
+        lo, top = 0.0, float(finite.max()) if finite.size else 100.0
+    status = table["status"] if "status" in table else ["found"] * len(table)
     x = np.arange(len(classes))
     for j, n in enumerate(names):
+        st = _style(n, j)
         for i, c in enumerate(classes):
-            row = table[(table["road_class"] == c) & (table["controller"] == n)]
-            if not len(row):
+            sel = [
+                k
+                for k, (rc, cn) in enumerate(
+                    zip(table["road_class"], table["controller"], strict=True)
+                )
+                if rc == c and cn == n
+            ]
+            if not sel:
                 continue
-            v = float(row["speed_kmh"].iloc[0])
-            hatch = "//" if not np.isfinite(v) else None
+            k = sel[0]
+            v, state = speeds[k], list(status)[k]
+            xc = x[i] + (j - (len(names) - 1) / 2) * width
+            found = state == "found" and np.isfinite(v)
+            height = v if found else (lo if state == "exceeded" else top)
             ax.bar(
-                x[i] + (j - (len(names) - 1) / 2) * width,
-                v if np.isfinite(v) else top,
+                xc,
+                height,
                 width,
-                color=_style(n).get("color"),
-                hatch=hatch,
+                color=st.get("color"),
+                alpha=1.0 if found else 0.35,
+                hatch=None if found else "//",
+                edgecolor=st.get("color"),
                 label=n if i == 0 else None,
             )
+            text = f"{v:.0f}" if found else ("exceeded" if state == "exceeded" else "not\nreached")
+            ax.text(xc, height, text, ha="center", va="bottom", fontsize="x-small")
+    ax.axhline(top, color="0.4", lw=0.8, ls=":")
+    ax.text(
+        (x[-1] if len(x) else 0.0) + 0.45,
+        top,
+        f"top of the searched range, {top:.0f} km/h" if speed_range_kmh else "largest speed found",
+        ha="right",
+        va="top",
+        fontsize="x-small",
+        color="0.3",
+    )
+    ax.set_ylim(0, 1.12 * top)
     ax.set_xticks(x, [f"class {c}" for c in classes])
     ax.set_ylabel("ride-limited speed, 6 W (km/h)")
     ax.grid(True, axis="y", alpha=0.3)
-    ax.legend(fontsize="small")
+    _legend_outside(fig, ax)
     return fig

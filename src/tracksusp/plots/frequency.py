@@ -12,12 +12,18 @@ from collections.abc import Sequence
 import control
 import numpy as np
 from matplotlib.figure import Figure
-from matplotlib.ticker import NullFormatter
+from matplotlib.ticker import MultipleLocator, NullFormatter
 
 from tracksusp.linear.bands import ResponseMap, SpeedBands
 from tracksusp.linear.transmissibility import Transmissibility
 
-__all__ = ["display_unit", "plot_transmissibility", "plot_bode", "plot_avoidance_chart"]
+__all__ = [
+    "display_unit",
+    "phase_from_low_end",
+    "plot_transmissibility",
+    "plot_bode",
+    "plot_avoidance_chart",
+]
 
 _AXIS_LABEL = {
     "frequency": ("excitation frequency f = V/λ (Hz)", "log"),
@@ -34,6 +40,49 @@ def display_unit(unit: str) -> tuple[float, str]:
     if unit == "1":
         return 100.0, "% of travel"
     return 1.0, unit
+
+
+def phase_from_low_end(response: np.ndarray, frequency: np.ndarray | None = None) -> np.ndarray:
+    """Phase (deg) of a complex frequency response, unwrapped from its lowest frequency.
+
+    The phase at the lowest frequency is taken in (−180°, 180°] and every other point is
+    continued from it, so a response that leads by 90° at low frequency reads +90° (not +450°
+    or −270°, as unwrapping anchored elsewhere can give).
+
+    Parameters
+    ----------
+    response : ndarray, complex, shape (n,)
+    frequency : ndarray, shape (n,), optional
+        Its frequencies, in any order (default: ascending already).
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        Phase in degrees, in the order of ``response``.
+    """
+    h = np.asarray(response, dtype=complex)
+    order = np.argsort(frequency) if frequency is not None else np.arange(h.size)
+    ph = np.unwrap(np.angle(h[order]))
+    if ph.size:
+        first = np.angle(h[order][0])  # in (−π, π]
+        ph += first - ph[0]
+    out = np.empty_like(ph)
+    out[order] = ph
+    return np.degrees(out)
+
+
+def _legend_outside(fig: Figure, ax, ncols: int | None = None) -> None:
+    """The axis' legend below the figure's axes (never over the data)."""
+    handles, labels = ax.get_legend_handles_labels()
+    if handles:
+        fig.legend(
+            handles,
+            labels,
+            loc="outside lower center",
+            ncols=ncols or min(4, len(labels)),
+            fontsize="small",
+            frameon=False,
+        )
 
 
 def _per_metre(unit: str) -> tuple[float, str]:
@@ -72,15 +121,15 @@ def plot_transmissibility(
             if c.fixed == "speed"
             else f"λ = {c.fixed_value:.4g} m"
         )
-        axs[0].plot(x, f * c.magnitude, label=label)
+        (line,) = axs[0].plot(x, f * c.magnitude, label=label)
         if phase:
-            axs[1].plot(x, np.degrees(c.phase))
+            axs[1].plot(x, phase_from_low_end(c.response, c.abscissa), color=line.get_color())
     axs[0].set_ylabel(f"|{curves[0].output}| ({ylab})")
     axs[0].set_yscale("log")
-    axs[0].legend(fontsize="small")
+    _legend_outside(fig, axs[0])
     axs[0].grid(True, which="both", alpha=0.3)
     if phase:
-        axs[1].set_ylabel("phase (deg)")
+        axs[1].set_ylabel("phase (deg, from the lowest frequency)")
         axs[1].grid(True, alpha=0.3)
     axs[-1].set_xlabel(xlabel)
     axs[-1].set_xscale(xscale)
@@ -94,21 +143,48 @@ def plot_bode(
     responses: control.FrequencyResponseData | Sequence[control.FrequencyResponseData],
     labels: Sequence[str] | None = None,
     title: str = "",
+    unit: str = "",
 ) -> Figure:
     """Bode magnitude and phase of python-control frequency responses (SISO).
 
-    Draws with ``control.bode_plot`` into a new Figure (frequency in Hz), so station inputs
-    (:func:`~tracksusp.frequency.station_frequency_response`) and the whole vehicle
-    (:meth:`~tracksusp.frequency.Transmissibility.frd`) can share one plot.
+    Station inputs (:func:`~tracksusp.frequency.station_frequency_response`) and the whole
+    vehicle (:meth:`~tracksusp.frequency.Transmissibility.frd`) can share one plot. Frequency
+    in Hz; magnitude in display units (``unit="rad/m"`` is drawn in deg/m, as every pitch
+    figure of the report); phase in degrees unwrapped from the lowest frequency
+    (:func:`phase_from_low_end`). The legend sits below the axes.
+
+    Parameters
+    ----------
+    responses : FrequencyResponseData or sequence of them
+    labels : sequence of str, optional
+    title : str
+    unit : str
+        SI unit of the responses' magnitude (``"rad/m"``, ``"m/m"``...); empty: unitless.
     """
     resp = [responses] if isinstance(responses, control.FrequencyResponseData) else list(responses)
-    fig = Figure(figsize=(8, 6.5), layout="constrained")
-    axs = np.array(fig.subplots(2, 1, sharex=True)).reshape(2, 1)
-    kw = {} if labels is None else {"label": list(labels)}
-    control.bode_plot(resp, ax=axs, Hz=True, dB=False, title=title or "Bode plot", **kw)
-    fig.suptitle(title or "Bode plot")
-    for ax in axs.ravel():
+    labels = list(labels) if labels is not None else [None] * len(resp)
+    fig = Figure(figsize=(8, 6.8), layout="constrained")
+    mag_ax, ph_ax = fig.subplots(2, 1, sharex=True)
+    scale, shown = display_unit(unit) if unit else (1.0, "")
+    styles = ["-", "--", "-.", ":"]
+    for k, (r, lab) in enumerate(zip(resp, labels, strict=True)):
+        h = np.asarray(r.fresp)[0, 0, :]
+        f_hz = np.asarray(r.omega) / (2 * np.pi)
+        ls = styles[k % len(styles)]
+        mag_ax.plot(f_hz, scale * np.abs(h), ls=ls, color=f"C{k}", label=lab)
+        ph_ax.plot(f_hz, phase_from_low_end(h, f_hz), ls=ls, color=f"C{k}")
+    mag_ax.set_xscale("log")
+    mag_ax.set_yscale("log")
+    mag_ax.set_ylabel(f"magnitude ({shown})" if shown else "magnitude")
+    ph_ax.set_ylabel("phase (deg)")
+    ph_ax.set_xlabel("frequency (Hz)")
+    ph_ax.yaxis.set_major_locator(MultipleLocator(90))
+    for ax in (mag_ax, ph_ax):
+        ax.grid(True, which="both", alpha=0.3)
         ax.xaxis.set_minor_formatter(NullFormatter())
+    if any(lab is not None for lab in labels):
+        _legend_outside(fig, mag_ax, ncols=1 if len(resp) > 2 else len(resp))
+    fig.suptitle((title or "Bode plot") + (f" ({shown})" if shown else ""))
     return fig
 
 
@@ -193,7 +269,7 @@ def plot_avoidance_chart(
         ax.set_ylabel("speed (km/h)")
         lim = "" if m.limit is None else f", limit {f * m.limit:.3g} {unit}"
         ax.set_title(f"{m.output}, road h = {m.height:g} m{lim}", fontsize="medium")
-        ax.legend(fontsize="x-small", loc="upper left")
+    _legend_outside(fig, axs[0])
     fig.suptitle(
         title or f"{maps[0].vehicle_name}: resonance-speed avoidance chart ({maps[0].model.label})"
     )

@@ -17,7 +17,7 @@ from matplotlib.figure import Figure
 from tracksusp.design import Design, as_design
 from tracksusp.vehicle import Vehicle
 
-__all__ = ["Text", "Table", "FigureBlock", "Section", "ReportContext"]
+__all__ = ["Text", "WarningBox", "Table", "FigureBlock", "Section", "ReportContext"]
 
 
 @dataclass
@@ -28,13 +28,40 @@ class Text:
 
 
 @dataclass
+class WarningBox:
+    """A warning shown in a visible box (a result the reader must not take at face value)."""
+
+    text: str
+
+
+@dataclass
 class Table:
-    """A table; saved as ``data/<name>.csv``."""
+    """A table; saved as ``data/<name>.csv``.
+
+    Attributes
+    ----------
+    name : str
+        File stem of the CSV.
+    frame : pandas.DataFrame
+        What the page shows: human column headers with units; numbers are formatted by the
+        renderer (:func:`tracksusp.report.render.format_cell`).
+    caption : str
+    floatfmt : str
+        ``"{:.Ng}"`` (N significant digits) or ``"{:.Nf}"`` (N decimals).
+    data : pandas.DataFrame, optional
+        What the CSV holds when it differs from ``frame`` (machine-readable SI columns);
+        default ``frame``.
+    keys : int
+        Leading identifying columns, repeated in each part when the renderer splits a table
+        too wide for the page.
+    """
 
     name: str
     frame: pd.DataFrame
     caption: str = ""
     floatfmt: str = "{:.4g}"
+    data: pd.DataFrame | None = None
+    keys: int = 1
 
 
 @dataclass
@@ -58,10 +85,21 @@ class Section:
         self.blocks.append(Text(text))
 
     def table(
-        self, name: str, frame: pd.DataFrame, caption: str = "", floatfmt: str = "{:.4g}"
+        self,
+        name: str,
+        frame: pd.DataFrame,
+        caption: str = "",
+        floatfmt: str = "{:.4g}",
+        *,
+        data: pd.DataFrame | None = None,
+        keys: int = 1,
     ) -> None:
-        """Append a table (written to ``data/<name>.csv``)."""
-        self.blocks.append(Table(name, frame, caption, floatfmt))
+        """Append a table (written to ``data/<name>.csv``; ``data`` instead of ``frame`` if given)."""
+        self.blocks.append(Table(name, frame, caption, floatfmt, data, keys))
+
+    def warning(self, text: str) -> None:
+        """Append a warning box."""
+        self.blocks.append(WarningBox(text))
 
     def figure(self, name: str, figure: Figure, caption: str = "") -> None:
         """Append a figure (written to ``figures/<name>.png`` and ``.svg``)."""

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import pandas as pd
 
+from tracksusp.active.spec import DEFAULT_FORCE_FACTOR, default_actuator
 from tracksusp.paper.study import PAPER_CASE
 from tracksusp.report.blocks import ReportContext, Section
 from tracksusp.report.limits import DRIVER_ACC_LIMIT, PITCH_LIMIT_DEG
+from tracksusp.report.render import format_number
 from tracksusp.sim import characteristics
 from tracksusp.sim.runners import RIGID_STEP, UNSPRUNG_STEP
 
@@ -25,6 +27,7 @@ def assumptions_section(ctx: ReportContext) -> Section:
         )
     else:
         s.text("The design file declares no assumed values.")
+    act = default_actuator(ctx.vehicle)
     model_rows = [
         (
             "both tracks identical",
@@ -36,7 +39,7 @@ def assumptions_section(ctx: ReportContext) -> Section:
         ),
         (
             "bump and rebound stops",
-            f"progressive element k·p·(1 + p/p_ref), k = {characteristics.STOP_STIFFNESS:g} N/m, "
+            f"progressive element k·p·(1 + p/p_ref), k = {format_number(characteristics.STOP_STIFFNESS)} N/m, "
             f"p_ref = {characteristics.STOP_PROGRESSION:g} m, beyond the travel limits (not published for the M113)",
         ),
         (
@@ -57,8 +60,11 @@ def assumptions_section(ctx: ReportContext) -> Section:
         ),
         (
             "actuators without an [active] table",
-            "one per station, 10 kN, 10 Hz lag, replacing the dampers "
-            "(tracksusp.active.spec.default_actuator)",
+            f"one per station, {act.force_limit / 1e3:.3g} kN ({DEFAULT_FORCE_FACTOR:g} × the "
+            f"largest static station load), {act.bandwidth_hz:g} Hz first-order lag, "
+            + ("replacing the dampers" if act.replaces_damper else "beside the dampers")
+            + " (tracksusp.active.spec.default_actuator)"
+            + ("; not used: this design has an [active] table" if ctx.design.actuators else ""),
         ),
     ]
     s.table(

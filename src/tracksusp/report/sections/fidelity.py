@@ -14,7 +14,9 @@ __all__ = ["fidelity_section"]
 
 
 def _pct(x) -> str:
-    return "" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:+.1f} %"
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return ""
+    return "0.0 %" if round(x, 1) == 0 else f"{x:+.1f} %"
 
 
 def fidelity_section(ctx: ReportContext) -> Section:
@@ -62,7 +64,7 @@ def fidelity_section(ctx: ReportContext) -> Section:
                 "model": speeds["model"],
                 "route": speeds["adds"],
                 "6 W speed (km/h)": [
-                    f"{x:.1f}" if not math.isnan(x) else (f"> {r.split('-')[1]}" if st == "not_reached" else f"< {r.split('-')[0]}")
+                    f"{x:.1f}" if not math.isnan(x) else (f"not reached up to {r.split('-')[1]}" if st == "not_reached" else f"exceeded at {r.split('-')[0]}")
                     for x, st, r in zip(speeds["speed_kmh"], speeds["status"], speeds["range_kmh"], strict=True)
                 ],
                 "searched (km/h)": speeds["range_kmh"],

@@ -6,6 +6,7 @@ import numpy as np
 import pandas as pd
 
 from tracksusp import frequency as fr
+from tracksusp.paper.figures import FIG_HEIGHT, FIG_WAVELENGTH
 from tracksusp.plots.frequency import plot_avoidance_chart, plot_bode, plot_transmissibility
 from tracksusp.report.blocks import ReportContext, Section
 from tracksusp.report.limits import DRIVER_ACC_LIMIT, PITCH_LIMIT_DEG
@@ -41,10 +42,13 @@ def frequency_section(ctx: ReportContext) -> Section:
                 f"road at station {v.n_stations} only",
                 "whole vehicle at 30 km/h (wheelbase filter)",
             ],
-            title="Pitch per unit road height (rad/m)",
+            title="Pitch per unit road height",
+            unit="rad/m",
         ),
-        "Bode plot of pitch per unit road height: single-station inputs (python-control "
-        "FrequencyResponseData) and the whole vehicle at 30 km/h.",
+        "Bode plot of pitch per unit road height (deg/m): single-station inputs (python-control "
+        "FrequencyResponseData) and the whole vehicle at 30 km/h. Phase unwrapped from the "
+        "lowest frequency, where it lies in (−180°, 180°]: the road under the rear station "
+        "pitches the nose down (±180°), the whole vehicle's pitch follows the road slope (+90°).",
     )
     speeds_kmh = (10.0, 20.0, 40.0, 60.0)
     for out, label in (
@@ -98,7 +102,7 @@ def frequency_section(ctx: ReportContext) -> Section:
         "speed_bands",
         pd.DataFrame(rows),
         f"Resonance speeds and forbidden speed bands, "
-        f"0–{3.6 * vmax:.0f} km/h, sine road h = {h} m (edges to 1e-3 m/s).",
+        f"0–{3.6 * vmax:.0f} km/h, sine road h = {h} m (edges to 1 mm/s).",
         floatfmt="{:.2f}",
     )
     # the design's own sine road cases
@@ -123,6 +127,22 @@ def frequency_section(ctx: ReportContext) -> Section:
                 f"{_kmh_bands(b.admissible)} km/h; peak {np.degrees(b.peak_amplitude):.2f}° at "
                 f"{3.6 * b.peak_speed:.1f} km/h."
             )
+    # the paper's sine road (Figs. 10, 12): the summary box quotes its forbidden speeds
+    pp = fr.critical_speed_bands(
+        v, FIG_WAVELENGTH, FIG_HEIGHT, np.radians(PITCH_LIMIT_DEG), "pitch", max_speed=vmax
+    )
+    pa = fr.critical_speed_bands(
+        v, FIG_WAVELENGTH, FIG_HEIGHT, DRIVER_ACC_LIMIT, "acc_driver", max_speed=vmax
+    )
+    paper_road = {
+        "wavelength": FIG_WAVELENGTH,
+        "height": FIG_HEIGHT,
+        "max_speed_kmh": 3.6 * vmax,
+        "forbidden_kmh": [[3.6 * a, 3.6 * c] for a, c in pp.forbidden],
+        "driver_acc_forbidden_kmh": [[3.6 * a, 3.6 * c] for a, c in pa.forbidden],
+        "peak_pitch_deg": float(np.degrees(pp.peak_amplitude)),
+        "peak_speed_kmh": 3.6 * pp.peak_speed,
+    }
     ctx.metrics["frequency"] = {
         "resonance_speeds_kmh": {
             r.mode: {
@@ -138,5 +158,6 @@ def frequency_section(ctx: ReportContext) -> Section:
         "driver_acc_limit": DRIVER_ACC_LIMIT,
         "height": h,
         "road_cases": cases,
+        "paper_road": paper_road,
     }
     return s

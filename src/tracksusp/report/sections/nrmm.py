@@ -18,7 +18,7 @@ QUICK_TOL_KMH = 2.0
 def _speed_text(status: str, speed: float, lo: float, hi: float) -> str:
     if status == "found":
         return f"{speed:.1f}"
-    return f"> {hi:g}" if status == "not_reached" else f"< {lo:g}"
+    return f"not reached up to {hi:g}" if status == "not_reached" else f"exceeded at {lo:g}"
 
 
 def _shown(df: pd.DataFrame, size: str, label: str, value: str, value_label: str):
@@ -37,8 +37,6 @@ def _shown(df: pd.DataFrame, size: str, label: str, value: str, value_label: str
                     strict=True,
                 )  # fmt: skip
             ],
-            "status": df["status"],
-            "speed_kmh": df["speed_kmh"],
             value_label: df[value],
             "drives": df["evaluations"],
         }
@@ -68,10 +66,7 @@ def nrmm_section(ctx: ReportContext) -> Section:
         f"driver's peak vertical acceleration ({SHOCK_FILTER_HZ:g} Hz low-pass) over a "
         f"half-round obstacle reaches {SHOCK_LIMIT_G:g} g. Model: *{r.model}*. Speeds searched "
         f"{lo:g}–{hi:g} km/h to {r.tol_kmh:g} km/h (one definition: "
-        "`tracksusp.study.limits.first_crossing`); '> {hi:g}' means the limit is not reached in "
-        "the range, '< {lo:g}' that it is exceeded already at the lowest speed.".replace(
-            "{hi:g}", f"{hi:g}"
-        ).replace("{lo:g}", f"{lo:g}")
+        "`tracksusp.study.limits.first_crossing`)."
     )
     s.figure(
         "nrmm",
@@ -87,12 +82,14 @@ def nrmm_section(ctx: ReportContext) -> Section:
         f"Ride-limited speed ({RIDE_LIMIT_W:g} W absorbed power at the driver), {r.model}. "
         "Absorbed power: the limit when found, the largest seen when not reached.",
         floatfmt="{:.3g}",
+        data=r.ride,
     )
     s.table(
         "nrmm_shock",
         _shown(r.shock, "height", "obstacle height", "peak_g", "peak acceleration (g)"),
         f"Shock-limited speed ({SHOCK_LIMIT_G:g} g peak driver acceleration), {r.model}.",
         floatfmt="{:.3g}",
+        data=r.shock,
     )
     ctx.metrics["nrmm"] = r.to_dict()
     return s

@@ -79,9 +79,9 @@ def ride_section(ctx: ReportContext) -> Section:
     lo, hi = 3.6 * 0.5, 3.6 * 30.0
     shown = table.assign(
         speed_kmh=[
-            f"> {hi:.0f}"
+            "not reached"
             if st == "not_reached"
-            else f"< {lo:.1f}"
+            else f"exceeded at {lo:.1f}"
             if st == "exceeded"
             else f"{sp:.1f}"
             for st, sp in zip(table["status"], table["speed_kmh"], strict=True)
@@ -94,8 +94,8 @@ def ride_section(ctx: ReportContext) -> Section:
     s.table(
         "ride_limited_speed",
         pivot,
-        f"Ride-limited speed (km/h) searched over {lo:.1f}–{hi:.0f} km/h: '> {hi:.0f}' not reached, "
-        f"'< {lo:.1f}' exceeded already at the lowest speed",
+        f"Ride-limited speed (km/h) searched over {lo:.1f}–{hi:.0f} km/h: 'not reached' up to "
+        f"{hi:.0f} km/h, 'exceeded' already at the lowest speed",
     )
     ctx.metrics["ride"] = {
         "cases": rows,
@@ -103,5 +103,9 @@ def ride_section(ctx: ReportContext) -> Section:
         "ride_limited_speed_kmh": {
             f"{r.road_class}|{r.criterion}": r.speed_kmh for r in table.itertuples()
         },
+        "ride_limited_speed_status": {
+            f"{r.road_class}|{r.criterion}": r.status for r in table.itertuples()
+        },
+        "speed_range_kmh": [lo, hi],
     }
     return s
