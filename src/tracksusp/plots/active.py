@@ -9,6 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.patches import Patch
+
+from tracksusp.plots.legend import legend_below
 
 __all__ = ["plot_pitch_acc_history", "plot_pitch_acc_psd", "plot_reductions", "plot_ride_speeds"]
 
@@ -46,20 +49,6 @@ def _line_style(name: str, k: int, n_points: int) -> dict:
     return st
 
 
-def _legend_outside(fig: Figure, ax, ncols: int | None = None) -> None:
-    """The legend below the axes (never over the data)."""
-    handles, labels = ax.get_legend_handles_labels()
-    if handles:
-        fig.legend(
-            handles,
-            labels,
-            loc="outside lower center",
-            ncols=ncols or min(6, len(labels)),
-            fontsize="small",
-            frameon=False,
-        )
-
-
 def plot_pitch_acc_history(runs, title: str = "", t_window: tuple | None = None) -> Figure:
     """Pitch acceleration against time, one line per controller (same road and speed).
 
@@ -85,7 +74,7 @@ def plot_pitch_acc_history(runs, title: str = "", t_window: tuple | None = None)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("pitch acceleration (rad/s²)")
     ax.grid(True, alpha=0.3)
-    _legend_outside(fig, ax)
+    legend_below(fig, ax)
     ax.set_title(title or (f"{runs[0].road}, {3.6 * runs[0].speed:.0f} km/h" if runs else ""))
     return fig
 
@@ -114,7 +103,7 @@ def plot_pitch_acc_psd(psds: dict, title: str = "", f_max: float = 20.0) -> Figu
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("pitch acceleration PSD ((rad/s²)²/Hz)")
     ax.grid(True, which="both", alpha=0.3)
-    _legend_outside(fig, ax)
+    legend_below(fig, ax)
     ax.set_title(title)
     return fig
 
@@ -166,7 +155,7 @@ def plot_reductions(table, metric: str = "pitch_acc_reduction") -> Figure:
     ax.axhline(0.0, color="k", lw=0.8)
     ax.set_ylabel(_METRIC_LABEL.get(metric, metric.replace("_", " ")) + "\nagainst passive (%)")
     ax.grid(True, axis="y", alpha=0.3)
-    _legend_outside(fig, ax)
+    legend_below(fig, ax)
     return fig
 
 
@@ -224,7 +213,6 @@ def plot_ride_speeds(table, speed_range_kmh: tuple[float, float] | None = None) 
                 alpha=1.0 if found else 0.35,
                 hatch=None if found else "//",
                 edgecolor=st.get("color"),
-                label=n if i == 0 else None,
             )
             text = f"{v:.0f}" if found else ("exceeded" if state == "exceeded" else "not\nreached")
             ax.text(xc, height, text, ha="center", va="bottom", fontsize="x-small")
@@ -242,5 +230,13 @@ def plot_ride_speeds(table, speed_range_kmh: tuple[float, float] | None = None) 
     ax.set_xticks(x, [f"class {c}" for c in classes])
     ax.set_ylabel("ride-limited speed, 6 W (km/h)")
     ax.grid(True, axis="y", alpha=0.3)
-    _legend_outside(fig, ax)
+    handles = [Patch(color=_style(n, j).get("color"), label=n) for j, n in enumerate(names)]
+    handles.append(Patch(facecolor="white", edgecolor="0.4", hatch="//", label="not reached"))
+    fig.legend(
+        handles=handles,
+        loc="outside lower center",
+        ncols=len(handles),
+        fontsize="small",
+        frameon=False,
+    )
     return fig

@@ -16,6 +16,7 @@ from matplotlib.ticker import MultipleLocator, NullFormatter
 
 from tracksusp.linear.bands import ResponseMap, SpeedBands
 from tracksusp.linear.transmissibility import Transmissibility
+from tracksusp.plots.legend import legend_below
 
 __all__ = [
     "display_unit",
@@ -64,31 +65,22 @@ def phase_from_low_end(response: np.ndarray, frequency: np.ndarray | None = None
     order = np.argsort(frequency) if frequency is not None else np.arange(h.size)
     ph = np.unwrap(np.angle(h[order]))
     if ph.size:
-        first = np.angle(h[order][0])  # in (−π, π]
+        first = np.angle(h[order][0])  # in [−π, π]
+        if first <= -np.pi:
+            first += 2 * np.pi  # −180° is +180°: the interval is (−180°, 180°]
         ph += first - ph[0]
     out = np.empty_like(ph)
     out[order] = ph
     return np.degrees(out)
 
 
-def _legend_outside(fig: Figure, ax, ncols: int | None = None) -> None:
-    """The axis' legend below the figure's axes (never over the data)."""
-    handles, labels = ax.get_legend_handles_labels()
-    if handles:
-        fig.legend(
-            handles,
-            labels,
-            loc="outside lower center",
-            ncols=ncols or min(4, len(labels)),
-            fontsize="small",
-            frameon=False,
-        )
-
-
 def _per_metre(unit: str) -> tuple[float, str]:
     base = unit[:-2] if unit.endswith("/m") else unit
     f, lab = display_unit(base)
-    return f, (f"{lab} per m of road amplitude" if lab != "% of travel" else "% of travel per m")
+    if lab == "% of travel":
+        return f, "% of travel per m of road amplitude"
+    lab = f"({lab})" if "/" in lab else lab
+    return f, f"{lab}/m of road amplitude"
 
 
 def plot_transmissibility(
@@ -126,10 +118,11 @@ def plot_transmissibility(
             axs[1].plot(x, phase_from_low_end(c.response, c.abscissa), color=line.get_color())
     axs[0].set_ylabel(f"|{curves[0].output}| ({ylab})")
     axs[0].set_yscale("log")
-    _legend_outside(fig, axs[0])
+    legend_below(fig, axs[0])
     axs[0].grid(True, which="both", alpha=0.3)
     if phase:
         axs[1].set_ylabel("phase (deg, from the lowest frequency)")
+        axs[1].yaxis.set_major_locator(MultipleLocator(180))
         axs[1].grid(True, alpha=0.3)
     axs[-1].set_xlabel(xlabel)
     axs[-1].set_xscale(xscale)
@@ -168,7 +161,7 @@ def plot_bode(
     scale, shown = display_unit(unit) if unit else (1.0, "")
     styles = ["-", "--", "-.", ":"]
     for k, (r, lab) in enumerate(zip(resp, labels, strict=True)):
-        h = np.asarray(r.fresp)[0, 0, :]
+        h = np.asarray(r.frdata)[0, 0, :]
         f_hz = np.asarray(r.omega) / (2 * np.pi)
         ls = styles[k % len(styles)]
         mag_ax.plot(f_hz, scale * np.abs(h), ls=ls, color=f"C{k}", label=lab)
@@ -183,7 +176,7 @@ def plot_bode(
         ax.grid(True, which="both", alpha=0.3)
         ax.xaxis.set_minor_formatter(NullFormatter())
     if any(lab is not None for lab in labels):
-        _legend_outside(fig, mag_ax, ncols=1 if len(resp) > 2 else len(resp))
+        legend_below(fig, mag_ax, ncols=1 if len(resp) > 2 else len(resp))
     fig.suptitle((title or "Bode plot") + (f" ({shown})" if shown else ""))
     return fig
 
@@ -269,7 +262,7 @@ def plot_avoidance_chart(
         ax.set_ylabel("speed (km/h)")
         lim = "" if m.limit is None else f", limit {f * m.limit:.3g} {unit}"
         ax.set_title(f"{m.output}, road h = {m.height:g} m{lim}", fontsize="medium")
-    _legend_outside(fig, axs[0])
+    legend_below(fig, axs[0])
     fig.suptitle(
         title or f"{maps[0].vehicle_name}: resonance-speed avoidance chart ({maps[0].model.label})"
     )

@@ -57,7 +57,9 @@ def plot_nrmm_panel(ax, table: pd.DataFrame, x: str, xlabel: str, ylabel: str, c
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
+    handles, _ = ax.get_legend_handles_labels()
+    if handles:  # below the panel, never over the points
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.18), frameon=False)
 
 
 def plot_nrmm(result, *, title: str | None = None) -> Figure:

@@ -13,6 +13,8 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
+from tracksusp.plots.legend import legend_below, legend_right
+
 __all__ = ["plot_paper_figure", "plot_sweep", "plot_ride_speed"]
 
 _DEG = 180.0 / math.pi
@@ -62,7 +64,7 @@ def plot_paper_figure(data) -> Figure:
     left.axvline(data.case.settle, color="0.7", lw=0.8, ls=":")
     left.set_xlabel("time (s)")
     left.set_ylabel("pitch φ (deg, nose up)")
-    left.legend(fontsize=8, loc="upper right")
+    legend_below(fig, left, ncols=min(6, len(data.histories["value"].unique())), fontsize=8)
     c = data.case
     left.set_title(
         f"Fig. {data.figure}: {data.label} — sine road a = {c.wavelength:g} m, "
@@ -100,7 +102,7 @@ def plot_paper_figure(data) -> Figure:
     right.set_ylabel("pitch amplitude (deg)")
     right.set_ylim(bottom=0)
     right.grid(alpha=0.3)
-    right.legend(fontsize=8)
+    legend_right(right, fontsize=8)
     return fig
 
 
@@ -143,7 +145,7 @@ def plot_sweep(
         ax.set_yscale("log")
     ax.grid(alpha=0.3)
     if hue is not None:
-        ax.legend(fontsize=8)
+        legend_right(ax, fontsize=8)
     return fig
 
 
@@ -205,7 +207,7 @@ def plot_ride_speed(table: pd.DataFrame, *, max_speed_kmh: float | None = None) 
         sec = ax.secondary_xaxis("top")
         sec.set_xticks(cls["gd_n0"] * 1e6, cls["road_class"].tolist())
         sec.set_xlabel("ISO 8608 class")
-    ax.legend(fontsize=7, ncols=2)
+    legend_below(fig, ax, ncols=4, fontsize=7)
     ax.set_title(
         "speed at which the limit is reached (passive designs, linear PSD route)", fontsize=9
     )

@@ -13,6 +13,8 @@ import math
 import numpy as np
 from matplotlib.figure import Figure
 
+from tracksusp.plots.legend import legend_below, legend_right
+
 __all__ = ["plot_trajectory", "plot_pitch_comparison", "plot_characteristics_effect"]
 
 _UNITS = {
@@ -73,7 +75,7 @@ def plot_trajectory(traj, signals=("pitch", "bounce", "acc_driver"), title: str 
         ax.set_ylabel(f"{label} ({unit})" if unit else label)
         ax.grid(True, alpha=0.3)
         if len(names) > 1:
-            ax.legend(fontsize="small", ncol=min(5, len(names)))
+            legend_right(ax)
     axes[-1].set_xlabel("time (s)")
     if title is None:
         m = traj.meta
@@ -112,7 +114,7 @@ def plot_pitch_comparison(data, title: str | None = None):
     ax2.set_xlabel("time (s)")
     for a in (ax, ax2):
         a.grid(True, alpha=0.3)
-    ax.legend(fontsize="small")
+    legend_below(fig, ax, ncols=3)
     if title is None:
         p = data.params
         what = {
@@ -161,6 +163,6 @@ def plot_characteristics_effect(effects, title: str | None = None):
     ax2.set_xticks(x, [f"{s:g} km/h" for s in speeds])
     for a in (ax, ax2):
         a.grid(True, axis="y", alpha=0.3)
-    ax.legend(fontsize="small", ncol=2)
+    legend_below(fig, ax, ncols=3)
     fig.suptitle(title or "How far the model moves the pitch response from the paper's solution")
     return fig

@@ -116,16 +116,15 @@ def format_number(x: float, sig: int = 4, decimals: int | None = None) -> str:
     if decimals is not None and e < 6:
         return _group(_no_negative_zero(f"{x:.{decimals}f}"))
     sig = max(1, int(sig))
-    r = round(x, sig - 1 - e)  # to ``sig`` significant digits (99.96 → 100.0: one more place)
-    if r != 0:
-        e = math.floor(math.log10(abs(r)))
+    mant, _, exp = f"{x:.{sig - 1}e}".partition("e")  # rounded to ``sig`` digits: 9.996 → 1.00e+01
+    e = int(exp)
     if -3 <= e < 6:
-        text = f"{r:.{max(0, sig - 1 - e)}f}"
+        text = f"{float(mant + 'e' + exp):.{max(0, sig - 1 - e)}f}"
         if "." in text:  # like "{:g}": no trailing zeros
             text = text.rstrip("0").rstrip(".")
         return _group(_no_negative_zero(text))
     e3 = 3 * math.floor(e / 3)
-    text = f"{r / 10.0**e3:.{max(0, sig - 1 - (e - e3))}f}"
+    text = f"{float(mant) * 10 ** (e - e3):.{max(0, sig - 1 - (e - e3))}f}"
     if "." in text:
         text = text.rstrip("0").rstrip(".")
     return f"{text}×10{str(e3).translate(_SUPERSCRIPT)}"
