@@ -212,6 +212,9 @@ def test_footer_hash_is_the_design_files_sha256(built):
     assert want in footer and "tracksusp version" in footer and "git commit" in footer
     assert re.search(r"\d{4}-\d\d-\d\d \d\d:\d\d:\d\d UTC", footer)
     assert want in (out / "report.md").read_text(encoding="utf-8")
+    # the bundled design: named the same wherever tracksusp is installed
+    bundled = hashlib.sha256(design_path("m113").read_bytes()).hexdigest()
+    assert design_hash(m113_design()) == (bundled, "bundled m113.toml")
     # a design read from text: the hash of its canonical TOML; a design made in code: none
     text = design_path("m113").read_text(encoding="utf-8")
     d = loads_design(text)
@@ -290,18 +293,18 @@ def test_each_controller_is_described_by_its_own_actuators():
     skyhook's stations 1, 2, 5 for every controller)."""
     design = load_design(design_path("m113_active"))
     ctrls = controllers_for(design)
-    table = controller_table(ctrls).set_index("controller")
+    table = controller_table(ctrls)
+    assert len(table) == len(ctrls)
+    rows = dict(zip(ctrls, (r for _, r in table.iterrows()), strict=True))
     for name, c in ctrls.items():
-        row = table.loc[name]
+        row = rows[name]
+        assert row["controller"].split()[0] == name
         if c.actuator is None:
-            assert "none" in row["actuator stations (both sides)"]
+            assert row["stations (both sides)"] == "none"
             continue
-        assert row["actuator stations (both sides)"] == ", ".join(map(str, c.actuator.stations))
+        assert row["stations (both sides)"] == ", ".join(map(str, c.actuator.stations))
         assert float(row["force limit (kN)"]) == pytest.approx(
             c.actuator.force_limit / 1e3, rel=5e-3
         )
-        assert c.wheels in row["designed on"]
-    assert (
-        table.loc["lqr", "actuator stations (both sides)"]
-        != table.loc["skyhook", "actuator stations (both sides)"]
-    )
+        assert c.wheels in row["design model"]
+    assert rows["lqr"]["stations (both sides)"] != rows["skyhook"]["stations (both sides)"]

@@ -67,14 +67,18 @@ def plot_pitch_acc_history(runs, title: str = "", t_window: tuple | None = None)
     fig = Figure(figsize=(9, 4), layout="constrained")
     ax = fig.subplots()
     for k, r in enumerate(runs):
-        st = _line_style(r.controller, k, len(r.t))
-        ax.plot(r.t, r.signals["phi_acc"], label=r.controller, **st)
+        t, y = np.asarray(r.t), np.asarray(r.signals["phi_acc"])
+        if t_window is not None:  # only the window's samples: the axes scale to what is shown
+            keep = (t >= t_window[0]) & (t <= t_window[1])
+            t, y = t[keep], y[keep]
+        st = _line_style(r.controller, k, len(t))
+        ax.plot(t, y, label=r.controller, **st)
     if t_window is not None:
         ax.set_xlim(*t_window)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("pitch acceleration (rad/s²)")
     ax.grid(True, alpha=0.3)
-    legend_below(fig, ax)
+    legend_below(fig, ax, ncols=6)
     ax.set_title(title or (f"{runs[0].road}, {3.6 * runs[0].speed:.0f} km/h" if runs else ""))
     return fig
 
@@ -103,7 +107,7 @@ def plot_pitch_acc_psd(psds: dict, title: str = "", f_max: float = 20.0) -> Figu
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("pitch acceleration PSD ((rad/s²)²/Hz)")
     ax.grid(True, which="both", alpha=0.3)
-    legend_below(fig, ax)
+    legend_below(fig, ax, ncols=6)
     ax.set_title(title)
     return fig
 
@@ -155,7 +159,7 @@ def plot_reductions(table, metric: str = "pitch_acc_reduction") -> Figure:
     ax.axhline(0.0, color="k", lw=0.8)
     ax.set_ylabel(_METRIC_LABEL.get(metric, metric.replace("_", " ")) + "\nagainst passive (%)")
     ax.grid(True, axis="y", alpha=0.3)
-    legend_below(fig, ax)
+    legend_below(fig, ax, ncols=6)
     return fig
 
 

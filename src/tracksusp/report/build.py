@@ -124,6 +124,8 @@ def build_report(
     ctx.metrics["summary"] = record
     digest, hashed = design_hash(design)
     out_dir = Path(out_dir)
+    n_figures = sum(isinstance(b, FigureBlock) for s in built for b in s.blocks)
+    say(f"writing {n_figures} figures (PNG and SVG), tables and pages ...")
     with atomic_directory(out_dir, force=force) as tmp:
         (tmp / "figures").mkdir()
         (tmp / "data").mkdir()

@@ -7,6 +7,7 @@ a design made in code give ``"unknown"`` / ``"none"`` instead of an error.
 from __future__ import annotations
 
 import hashlib
+import importlib.resources
 import subprocess
 from pathlib import Path
 
@@ -56,6 +57,20 @@ def git_commit(folder: str | Path | None = None) -> str:
     return commit + (" (with uncommitted changes)" if dirty else "")
 
 
+def _shown_path(path: Path) -> str:
+    """How the footer names a design file: ``bundled m113.toml`` for the package's own designs
+    (the same text wherever tracksusp is installed), else relative to the working folder when
+    inside it, else absolute."""
+    path = path.resolve()
+    bundled = Path(str(importlib.resources.files("tracksusp") / "designs")).resolve()
+    if path.parent == bundled:
+        return f"bundled {path.name}"
+    try:
+        return str(path.relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
+
+
 def design_hash(design: Design) -> tuple[str, str]:
     """SHA-256 of the design: of its file's bytes when it was read from a file, else of its
     canonical TOML (:meth:`Design.to_toml`).
@@ -64,12 +79,13 @@ def design_hash(design: Design) -> tuple[str, str]:
     -------
     (str, str)
         The hex digest (``"none"`` for a design made in code, which has no TOML) and what was
-        hashed (the file's path, ``"canonical TOML"`` or ``"design made in code"``).
+        hashed (the file, :func:`_shown_path`; ``"canonical TOML"``; or ``"design made in
+        code"``).
     """
     src = Path(design.source) if design.source and design.source != "<string>" else None
     if src is not None and src.is_file():
         try:
-            return hashlib.sha256(src.read_bytes()).hexdigest(), str(src)
+            return hashlib.sha256(src.read_bytes()).hexdigest(), _shown_path(src)
         except OSError:
             pass
     try:

@@ -28,6 +28,8 @@ __all__ = ["active_section", "PLANT_MODEL", "RIDE_SPEED_RANGE"]
 
 #: The simulated plant of every run of this section.
 PLANT_MODEL = "nonlinear"
+#: Length of the time histories shown (s): the end of each drive, after its start transient.
+HISTORY_WINDOW_S = 6.0
 #: Speeds searched for the active ride-limited speed (m/s).
 RIDE_SPEED_RANGE = (1.0, 25.0)
 
@@ -41,7 +43,7 @@ def _preview(c) -> str:
     if p is None or p is False:
         return "none"
     if isinstance(p, str):
-        return "wheelbase (rear stations from the front)" if p == "wheelbase" else p
+        return "wheelbase (front to rear)" if p == "wheelbase" else p
     try:
         return f"{float(p):g} m look-ahead"
     except (TypeError, ValueError):
@@ -58,24 +60,26 @@ def plant_text(model: str, wheels: str) -> str:
 
 
 def controller_table(ctrls: dict) -> pd.DataFrame:
-    """One row per controller: its kind, design model, sample time, actuators (from its own
-    :class:`~tracksusp.controller.ActuatorSpec`) and preview."""
+    """One row per controller: its name (and class when the name differs), design model,
+    sample time, actuators (from its own :class:`~tracksusp.controller.ActuatorSpec`) and
+    preview."""
     rows = []
     for name, c in ctrls.items():
         act = getattr(c, "actuator", None)
         dofs = "–".join(_DOF_NAMES.get(d, d) for d in getattr(c, "dofs", ()))
         rows.append(
             {
-                "controller": name,
-                "kind": type(c).__name__,
-                "designed on": "–" if act is None else f"LTI {dofs} model, {c.wheels} wheels",
+                "controller": name
+                if name == type(c).__name__.lower()
+                else f"{name} ({type(c).__name__})",
+                "design model": "–" if act is None else f"{dofs}, {c.wheels} wheels",
                 "sample time (ms)": "–" if act is None else f"{1e3 * c.dt:g}",
-                "actuator stations (both sides)": "none (passive dampers)"
+                "stations (both sides)": "none"
                 if act is None
                 else ", ".join(map(str, act.stations)),
                 "force limit (kN)": "–" if act is None else f"{act.force_limit / 1e3:.3g}",
                 "bandwidth": "–" if act is None else _bandwidth(act.bandwidth_hz),
-                "dampers at actuated stations": "kept"
+                "passive dampers there": "kept"
                 if act is None or not act.replaces_damper
                 else "replaced",
                 "preview": "–" if act is None else _preview(c),
@@ -123,8 +127,8 @@ def active_section(ctx: ReportContext) -> Section:
     s.table(
         "controllers",
         controller_table(ctrls),
-        "Each controller as it was run: the model it was designed on and its actuators "
-        "(force limit and first-order-lag bandwidth per actuator)",
+        "Each controller as it was run: the LTI model it was designed on, its sample time and "
+        "its own actuators (stations, force limit and first-order-lag bandwidth per actuator)",
     )
     ctx.progress("  active: comparison runs")
     runs = run_comparison(
@@ -207,10 +211,13 @@ def active_section(ctx: ReportContext) -> Section:
             if {"lqr", "mpc"} <= names
             else ""
         )
+        t_end = float(group[0].t[-1])
+        window = (max(group[0].settle, t_end - HISTORY_WINDOW_S), t_end)
         s.figure(
             f"active_history_{tag}",
-            plot_pitch_acc_history(group, title=where),
-            f"Pitch acceleration on {where}, controllers against passive ({plant}).{overlay}",
+            plot_pitch_acc_history(group, title=where, t_window=window),
+            f"Pitch acceleration on {where}, controllers against passive ({plant}), the last "
+            f"{window[1] - window[0]:.0f} s of the drive.{overlay}",
         )
         s.figure(
             f"active_psd_{tag}",
