@@ -45,6 +45,7 @@ from tracksusp.report.render import (
     split_wide,
 )
 from tracksusp.report.sections.active import controller_table
+from tracksusp.report.summary import summary_items
 
 SECTIONS = ["vehicle", "paper", "frequency", "ride", "assumptions"]
 
@@ -308,3 +309,23 @@ def test_each_controller_is_described_by_its_own_actuators():
         )
         assert c.wheels in row["design model"]
     assert rows["lqr"]["stations (both sides)"] != rows["skyhook"]["stations (both sides)"]
+
+
+def test_summary_names_the_controller_with_the_largest_mean_reduction():
+    """Chosen by the mean absorbed-power reduction over the road cases; a controller within
+    half a percentage point is named beside it; passive is never a candidate."""
+    rows = [
+        {"controller": "passive", "absorbed_power_reduction": 0.0, "pitch_acc_reduction": 0.0},
+        {"controller": "lqr", "absorbed_power_reduction": 0.90, "pitch_acc_reduction": 0.8},
+        {"controller": "lqr", "absorbed_power_reduction": 0.70, "pitch_acc_reduction": 0.6},
+        {"controller": "mpc", "absorbed_power_reduction": 0.99, "pitch_acc_reduction": 0.5},
+        {"controller": "mpc", "absorbed_power_reduction": 0.604, "pitch_acc_reduction": 0.5},
+        {"controller": "skyhook", "absorbed_power_reduction": 0.3, "pitch_acc_reduction": 0.2},
+        {"controller": "skyhook", "absorbed_power_reduction": 0.3, "pitch_acc_reduction": 0.2},
+    ]
+    items, record = summary_items({"active": {"comparison": rows}})
+    assert record["best_controller"] == "lqr"  # 0.80 against mpc 0.797 and skyhook 0.30
+    assert record["best_reduction"] == pytest.approx(0.80)
+    assert record["best_pitch_acc_reduction"] == pytest.approx(0.70)
+    text = dict(items)["Best controller"]
+    assert "80 %" in text and "70 %" in text and "mpc within half a percentage point" in text

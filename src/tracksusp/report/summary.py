@@ -2,8 +2,9 @@
 
 Made from the numbers the sections already recorded in ``ctx.metrics`` (nothing is computed
 here): the natural frequencies of the coupled model, the forbidden speeds on the paper's sine
-road, the 6 W ride-limited speeds, and the controller with the largest reduction. A section
-that was not built leaves its line out.
+road, the 6 W ride-limited speeds, the controller with the largest reduction, and the first of
+the sections' warnings (``ctx.metrics[section]["warnings"]``). A section that was not built
+leaves its line out.
 """
 
 from __future__ import annotations
@@ -140,6 +141,14 @@ def _best(m: dict, out: list, record: dict) -> None:
     out.append(("Best controller", text))
 
 
+def _warnings(m: dict, out: list, record: dict) -> None:
+    warnings = [w for sec in m.values() if isinstance(sec, dict) for w in sec.get("warnings") or []]
+    if warnings:
+        record["warnings"] = warnings
+        more = f" (and {len(warnings) - 1} more)" if len(warnings) > 1 else ""
+        out.append(("Warnings", f"{warnings[0]}{more}: see the boxes in the sections."))
+
+
 def summary_items(metrics: dict[str, Any]) -> tuple[list[tuple[str, str]], dict[str, Any]]:
     """The summary box of a report built with ``metrics``.
 
@@ -157,7 +166,7 @@ def summary_items(metrics: dict[str, Any]) -> tuple[list[tuple[str, str]], dict[
     """
     out: list[tuple[str, str]] = []
     record: dict[str, Any] = {}
-    for part in (_frequencies, _forbidden, _ride_speeds, _best):
+    for part in (_frequencies, _forbidden, _ride_speeds, _best, _warnings):
         part(metrics, out, record)
     record["items"] = [{"label": k, "text": v} for k, v in out]
     return out, record
