@@ -8,6 +8,7 @@ import math
 import pandas as pd
 
 from tracksusp.report.blocks import ReportContext, Section
+from tracksusp.report.render import format_number
 from tracksusp.study.fidelity import available_rungs, fidelity_ladder
 
 __all__ = ["fidelity_section"]
@@ -47,16 +48,26 @@ def fidelity_section(ctx: ReportContext) -> Section:
         {
             "road": runs["road"],
             "model": runs["model"],
-            "pitch r.m.s. (deg)": runs["pitch_rms_deg"].map(lambda x: f"{x:.3f}"),
-            "change": runs["d_pitch_pct"].map(_pct),
-            "driver acc. r.m.s. (m/s²)": runs["acc_driver_rms"].map(lambda x: f"{x:.3f}"),
-            "change ": runs["d_acc_pct"].map(_pct),
-            "absorbed power (W)": runs["absorbed_power_w"].map(lambda x: f"{x:.3g}"),
-            "change  ": runs["d_power_pct"].map(_pct),
-            "lift-off (%)": runs["liftoff_fraction"].map(lambda x: f"{100 * x:.1f}"),
+            "pitch r.m.s. (deg)": runs["pitch_rms_deg"].map(lambda x: format_number(x, decimals=3)),
+            "Δ pitch": runs["d_pitch_pct"].map(_pct),
+            "driver acc. r.m.s. (m/s²)": runs["acc_driver_rms"].map(
+                lambda x: format_number(x, decimals=3)
+            ),
+            "Δ acc.": runs["d_acc_pct"].map(_pct),
+            "absorbed power (W)": runs["absorbed_power_w"].map(lambda x: format_number(x, 3)),
+            "Δ power": runs["d_power_pct"].map(_pct),
+            "lift-off (%)": runs["liftoff_fraction"].map(
+                lambda x: format_number(100 * x, decimals=1)
+            ),
         }
     )
-    s.table("fidelity_ladder", shown, "Ride metrics on each rung of the model ladder")
+    s.table(
+        "fidelity_ladder",
+        shown,
+        "Ride metrics on each rung of the model ladder (Δ: the change against the row above)",
+        data=runs,
+        keys=2,
+    )
     speeds = table[table["road"].str.startswith("6 W")]
     if len(speeds):
         sp = pd.DataFrame(
