@@ -31,7 +31,7 @@ from tracksusp.design import design_path, load_design, loads_design, m113_design
 from tracksusp.linear.bands import critical_speed_bands
 from tracksusp.paper.figures import FIG_HEIGHT, FIG_WAVELENGTH
 from tracksusp.plots.active import plot_ride_speeds
-from tracksusp.plots.frequency import phase_from_low_end, plot_bode
+from tracksusp.plots.frequency import phase_from_low_end, plot_bode, plot_transmissibility
 from tracksusp.report import build_report
 from tracksusp.report.blocks import Section, Table
 from tracksusp.report.limits import PITCH_LIMIT_DEG
@@ -329,3 +329,18 @@ def test_summary_names_the_controller_with_the_largest_mean_reduction():
     assert record["best_pitch_acc_reduction"] == pytest.approx(0.70)
     text = dict(items)["Best controller"]
     assert "80 %" in text and "70 %" in text and "mpc within half a percentage point" in text
+
+
+def test_transmissibility_against_wavelength_unwraps_from_the_long_wavelengths(vehicle):
+    """On a wavelength axis the low-frequency end is the longest wavelength: there the hull
+    follows the road slope and the pitch phase is +90° (r = V/(λ f_pitch) ≈ 0.2 at 40 m and
+    30 km/h: damping lag 2ζr/(1 − r²) ≈ 8°); unwrapping from the short-wavelength end instead
+    adds whole turns."""
+    lam = np.linspace(2.0, 40.0, 200)
+    c = fr.transmissibility(vehicle, 30 / 3.6, wavelength=lam, output="pitch")
+    fig = plot_transmissibility(c)
+    phase = fig.axes[1].lines[0].get_ydata()
+    r = (30 / 3.6) / (lam[-1] * 1.057)
+    lag = math.degrees(math.atan(2 * 0.354 * r / (1 - r**2)))
+    assert phase[-1] == pytest.approx(90.0, abs=1.5 * lag)
+    assert -180.0 < phase[-1] <= 180.0

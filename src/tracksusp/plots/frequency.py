@@ -115,7 +115,7 @@ def plot_transmissibility(
         )
         (line,) = axs[0].plot(x, f * c.magnitude, label=label)
         if phase:
-            axs[1].plot(x, phase_from_low_end(c.response, c.abscissa), color=line.get_color())
+            axs[1].plot(x, phase_from_low_end(c.response, c.frequency), color=line.get_color())
     axs[0].set_ylabel(f"|{curves[0].output}| ({ylab})")
     axs[0].set_yscale("log")
     legend_below(fig, axs[0])
