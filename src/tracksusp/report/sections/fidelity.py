@@ -8,13 +8,16 @@ import math
 import pandas as pd
 
 from tracksusp.report.blocks import ReportContext, Section
+from tracksusp.report.render import format_number
 from tracksusp.study.fidelity import available_rungs, fidelity_ladder
 
 __all__ = ["fidelity_section"]
 
 
 def _pct(x) -> str:
-    return "" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:+.1f} %"
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return ""
+    return "0.0 %" if round(x, 1) == 0 else f"{x:+.1f} %"
 
 
 def fidelity_section(ctx: ReportContext) -> Section:
@@ -45,16 +48,26 @@ def fidelity_section(ctx: ReportContext) -> Section:
         {
             "road": runs["road"],
             "model": runs["model"],
-            "pitch r.m.s. (deg)": runs["pitch_rms_deg"].map(lambda x: f"{x:.3f}"),
-            "change": runs["d_pitch_pct"].map(_pct),
-            "driver acc. r.m.s. (m/s²)": runs["acc_driver_rms"].map(lambda x: f"{x:.3f}"),
-            "change ": runs["d_acc_pct"].map(_pct),
-            "absorbed power (W)": runs["absorbed_power_w"].map(lambda x: f"{x:.3g}"),
-            "change  ": runs["d_power_pct"].map(_pct),
-            "lift-off (%)": runs["liftoff_fraction"].map(lambda x: f"{100 * x:.1f}"),
+            "pitch r.m.s. (deg)": runs["pitch_rms_deg"].map(lambda x: format_number(x, decimals=3)),
+            "Δ pitch": runs["d_pitch_pct"].map(_pct),
+            "driver acc. r.m.s. (m/s²)": runs["acc_driver_rms"].map(
+                lambda x: format_number(x, decimals=3)
+            ),
+            "Δ acc.": runs["d_acc_pct"].map(_pct),
+            "absorbed power (W)": runs["absorbed_power_w"].map(lambda x: format_number(x, 3)),
+            "Δ power": runs["d_power_pct"].map(_pct),
+            "lift-off (%)": runs["liftoff_fraction"].map(
+                lambda x: format_number(100 * x, decimals=1)
+            ),
         }
     )
-    s.table("fidelity_ladder", shown, "Ride metrics on each rung of the model ladder")
+    s.table(
+        "fidelity_ladder",
+        shown,
+        "Ride metrics on each rung of the model ladder (Δ: the change against the row above)",
+        data=runs,
+        keys=2,
+    )
     speeds = table[table["road"].str.startswith("6 W")]
     if len(speeds):
         sp = pd.DataFrame(
@@ -62,7 +75,7 @@ def fidelity_section(ctx: ReportContext) -> Section:
                 "model": speeds["model"],
                 "route": speeds["adds"],
                 "6 W speed (km/h)": [
-                    f"{x:.1f}" if not math.isnan(x) else (f"> {r.split('-')[1]}" if st == "not_reached" else f"< {r.split('-')[0]}")
+                    f"{x:.1f}" if not math.isnan(x) else (f"not reached up to {r.split('-')[1]}" if st == "not_reached" else f"exceeded at {r.split('-')[0]}")
                     for x, st, r in zip(speeds["speed_kmh"], speeds["status"], speeds["range_kmh"], strict=True)
                 ],
                 "searched (km/h)": speeds["range_kmh"],
