@@ -27,6 +27,7 @@ COMMANDS = [
     "nrmm",
     "compare",
     "report",
+    "export_controller",
 ]
 
 EPILOG = """examples:

@@ -33,7 +33,7 @@ def c_double(value: float, what: str = "constant") -> str:
     v = float(value)
     if not math.isfinite(v):
         raise NumericalError(f"{what} is {v}: a controller with non-finite data is not exported")
-    text = "%.17g" % v
+    text = f"{v:.17g}"
     if not any(ch in text for ch in ".eEn"):
         text += ".0"  # keep it a double literal (1 -> 1.0)
     return text
