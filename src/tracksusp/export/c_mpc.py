@@ -15,7 +15,9 @@ so the unconstrained minimiser and the constraint values there are affine in ``p
 Every finite bound is a row ``σ (c_rᵀ z − d_r) ≤ 0`` (``c_r`` a unit vector or a row of ``A``,
 ``σ = +1`` for an upper, ``−1`` for a lower bound); ``H⁻¹ c_r`` is stored for each row, and
 ``A`` as one dense segment per row (the slack columns are moved in front of the forces, so
-the segments of the horizon's lower-triangular prediction rows are tight).
+the segments of the horizon's lower-triangular prediction rows are tight); the two sides of a
+stroke limit differ only in the sign of their slack, so the second half of ``A`` (and of
+``V``) is stored as the first plus one entry per row.
 
 Per step (C): ``z_u = Z p``, ``v = V p`` — one matrix–vector product each, which is the whole
 step when no bound binds — then, if a row is violated, the same Lawson–Hanson iteration on the
@@ -142,6 +144,26 @@ def mpc_qp_data(mpc: MPC, speed: float) -> dict:
     }
 
 
+def _paired_rows(A: np.ndarray):
+    """``(n_base, pos, val)`` when the second half of ``A``'s rows repeats the first half but
+    for one entry each (``a_{n_base+i} = a_i + val_i e_{pos_i}``: the two sides of a stroke
+    limit differ only in the sign of their slack), else ``(n_a, [], [])``."""
+    n_a = A.shape[0]
+    h = n_a // 2
+    if n_a == 0 or n_a % 2:
+        return n_a, np.zeros(0, int), np.zeros(0)
+    pos, val = [], []
+    for i in range(h):
+        diff = A[h + i] - A[i]
+        nz = np.flatnonzero(diff)
+        if nz.size > 1:
+            return n_a, np.zeros(0, int), np.zeros(0)
+        j = int(nz[0]) if nz.size else 0
+        pos.append(j)
+        val.append(float(diff[j]))
+    return h, np.array(pos, dtype=int), np.array(val)
+
+
 def _segments(A: np.ndarray):
     """One dense segment per row of ``A``: (start column, length, offset, values)."""
     lo, ln, off, vals = [], [], [], []
@@ -176,8 +198,7 @@ _STRUCT = """\
     double L[CTRL_MAXP][CTRL_MAXP];
     int act[CTRL_MAXP];        /* active rows */
     int n_act;
-    int prev[CTRL_MAXP];       /* active rows of the last optimal step (warm start) */
-    int n_prev;
+    int warm;                  /* act, M, L hold the last optimal step's active set */
     unsigned char in_act[CTRL_NR];
 """
 
@@ -203,12 +224,22 @@ static double dot(const double *a, const double *b, int n)
     return (s0 + s1) + (s2 + s3);
 }
 
+/* a_i' h (rows from CTRL_NAB on repeat row i - CTRL_NAB but for one entry) */
+static double adot(int i, const double *h)
+{
+    if (i >= CTRL_NAB) {
+        int k = i - CTRL_NAB;
+        return dot(AVAL + AOFF[k], h + ALO[k], ALEN[k]) + DVAL[k] * h[DPOS[k]];
+    }
+    return dot(AVAL + AOFF[i], h + ALO[i], ALEN[i]);
+}
+
 /* c_r' h without the sign */
 static double cdot(int r, const double *h)
 {
     int i = ROW_REF[r];
     if (!ROW_GEN[r]) return h[i];
-    return dot(AVAL + AOFF[i], h + ALO[i], ALEN[i]);
+    return adot(i, h);
 }
 
 /* LDL' of M on rows k0..n-1 of the active set (rows before k0 already factored) */
@@ -315,7 +346,11 @@ static void update_delta(ctrl_t *c)
         double f = c->lam[q] * ROW_SIGN[r];
         for (j = 0; j < CTRL_NZ; ++j) c->delta[j] += f * h[j];
     }
-    for (i = 0; i < CTRL_NA; ++i) c->ad[i] = dot(AVAL + AOFF[i], c->delta + ALO[i], ALEN[i]);
+    for (i = 0; i < CTRL_NAB; ++i) c->ad[i] = dot(AVAL + AOFF[i], c->delta + ALO[i], ALEN[i]);
+    for (i = CTRL_NAB; i < CTRL_NA; ++i) {
+        int k = i - CTRL_NAB;
+        c->ad[i] = c->ad[k] + DVAL[k] * c->delta[DPOS[k]];
+    }
 }
 
 /* one solve from the warm set (warm != 0) or cold; *it counts inner iterations */
@@ -323,11 +358,13 @@ static int solve(ctrl_t *c, int warm, int *it, int *warm_used)
 {
     int q, tries;
     unsigned char keep[CTRL_MAXP];
-    clear_active(c);
     *warm_used = 0;
-    if (warm && c->n_prev > 0) {
+    if (!(warm && c->warm)) {
+        clear_active(c);
+    } else {
+        /* the workspace still holds the last optimal active set and its factor (M does not
+           depend on the state): only the multipliers are new */
         int ok = 1;
-        for (q = 0; q < c->n_prev && ok; ++q) ok = add_row(c, c->prev[q]);
         *warm_used = c->n_act > 0;
         for (tries = 0; tries < 2 && ok && c->n_act > 0; ++tries) {
             int allpos = 1;
@@ -415,7 +452,7 @@ int ctrl_init(ctrl_t *c)
     c->n_active = 0;
     c->max_iter = CTRL_MAX_ITER;
     c->n_act = 0;
-    c->n_prev = 0;
+    c->warm = 0;
     for (r = 0; r < CTRL_NR; ++r) c->in_act[r] = 0;
     return CTRL_OK;
 }
@@ -432,12 +469,16 @@ int ctrl_step(ctrl_t *c, const double *x, const double *preview, double *force)
         if (p[j] != p[j]) {
             for (i = 0; i < CTRL_NU; ++i) force[i] = 0.0;
             c->status = CTRL_BAD_INPUT;
-            c->n_prev = 0;
+            c->warm = 0;
             return CTRL_BAD_INPUT;
         }
     }
     for (i = 0; i < CTRL_NZ; ++i) c->zu[i] = dot(Z[i], p, CTRL_NP);
-    for (i = 0; i < CTRL_NA; ++i) c->v[i] = dot(V[i], p, CTRL_NP);
+    for (i = 0; i < CTRL_NAB; ++i) c->v[i] = dot(V[i], p, CTRL_NP);
+    for (i = CTRL_NAB; i < CTRL_NA; ++i) {
+        int k = i - CTRL_NAB;
+        c->v[i] = c->v[k] + DVAL[k] * c->zu[DPOS[k]];
+    }
     for (r = 0; r < CTRL_NR; ++r) {
         double val = ROW_GEN[r] ? c->v[ROW_REF[r]] : c->zu[ROW_REF[r]];
         c->b[r] = ROW_SIGN[r] * (val - ROW_BOUND[r]);
@@ -449,11 +490,10 @@ int ctrl_step(ctrl_t *c, const double *x, const double *preview, double *force)
         it += it2;
     }
     if (status == CTRL_OK) {
-        for (i = 0; i < c->n_act; ++i) c->prev[i] = c->act[i];
-        c->n_prev = c->n_act;
+        c->warm = 1;
     } else {
         update_delta(c);
-        c->n_prev = 0;
+        c->warm = 0;
         c->limit_hits++;
     }
     for (i = 0; i < CTRL_NU; ++i) {
@@ -481,12 +521,16 @@ def mpc_sources(mpc: MPC, speed: float) -> tuple[str, str, Interface]:
     n_a = d["A"].shape[0]
     n_r = d["row_ref"].size
     maxp = min(n_z, n_r)
-    lo, ln, off, vals = _segments(d["A"])
+    n_base, dpos, dval = _paired_rows(d["A"])
+    lo, ln, off, vals = _segments(d["A"][:n_base])
+    if dpos.size == 0:
+        dpos, dval = np.zeros(1, int), np.zeros(1)  # C has no empty arrays (unused)
     defines = (
         f"#define CTRL_HORIZON {d['layout'].N}\n"
         f"#define CTRL_NZ {n_z}      /* QP variables */\n"
         f"#define CTRL_NP {d['n_p']}      /* 1 + CTRL_NX + CTRL_NXI */\n"
         f"#define CTRL_NA {n_a}      /* general constraint rows */\n"
+        f"#define CTRL_NAB {n_base}      /* rows stored; the rest repeat them but for one entry */\n"
         f"#define CTRL_NR {n_r}      /* finite bounds (rows of the dual) */\n"
         f"#define CTRL_MAXP {maxp}    /* most active rows */\n"
         f"#define CTRL_MAX_ITER {4 * n_z}  /* default iteration cap (4 CTRL_NZ) */\n"
@@ -504,7 +548,7 @@ def mpc_sources(mpc: MPC, speed: float) -> tuple[str, str, Interface]:
         + "/* z_u = Z p, p = (1, x, preview); z scaled, slacks first */\n"
         + c_array("Z", d["Z"], "MPC map Z")
         + "/* A z_u + shift = V p */\n"
-        + c_array("V", d["V"], "MPC map V")
+        + c_array("V", d["V"][:n_base], "MPC map V")
         + "/* H^-1 (symmetric) */\n"
         + c_array("HINV", d["Hinv"], "inverse Hessian")
         + "/* row i: H^-1 a_i */\n"
@@ -514,6 +558,9 @@ def mpc_sources(mpc: MPC, speed: float) -> tuple[str, str, Interface]:
         + c_int_array("ALEN", ln)
         + c_int_array("AOFF", off)
         + c_array("AVAL", vals if vals.size else np.zeros(1), "constraint matrix")
+        + "/* a_i = a_(i - CTRL_NAB) + DVAL e_DPOS for rows i >= CTRL_NAB */\n"
+        + c_int_array("DPOS", dpos)
+        + c_array("DVAL", dval, "paired-row difference")
         + "/* rows of the dual: box (ROW_GEN 0, variable ROW_REF) or general (A row ROW_REF) */\n"
         + c_int_array("ROW_REF", d["row_ref"])
         + c_int_array("ROW_GEN", d["row_general"], ctype="unsigned char")

@@ -13,6 +13,7 @@ The wrapper adds nothing to the C: one ``ctrl_t`` buffer of ``ctrl_sizeof()`` by
 from __future__ import annotations
 
 import ctypes
+import hashlib
 import os
 import shutil
 import subprocess
@@ -55,9 +56,13 @@ def find_cc() -> str | None:
 
 
 def compile_shared(
-    folder, sources=("controller.c",), output: str = "libcontroller.so", cc=None, flags=C_FLAGS
+    folder, sources=("controller.c",), output: str | None = None, cc=None, flags=C_FLAGS
 ) -> Path:
     """Compile ``sources`` in ``folder`` into a shared library there; return its path.
+
+    The default library name carries a hash of the sources (``libcontroller-<hash>.so``): a
+    process loads a given path only once (``dlopen``), so a re-export under the same name
+    would otherwise keep running the old code.
 
     Raises
     ------
@@ -70,6 +75,12 @@ def compile_shared(
     cc = cc or find_cc()
     if cc is None:
         raise DesignError("cc", None, "a C compiler on PATH (cc, gcc or clang) or $CC")
+    if output is None:
+        digest = hashlib.sha1()
+        for s in sources:
+            digest.update((folder / s).read_bytes())
+        digest.update((folder / "controller.h").read_bytes())
+        output = f"libcontroller-{digest.hexdigest()[:12]}.so"
     out = folder / output
     cmd = [cc, *flags, "-o", str(out), *[str(folder / s) for s in sources]]
     proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
