@@ -93,7 +93,7 @@ def closed_loop(py, cc: CController, road, n_steps=N_STEPS):
     x0 = 10.0 - float(np.min(m.corner_x))
     dx = SPEED * m.dt
     X = np.zeros(m.n_x)
-    out = {k: [] for k in ("c", "py", "status", "n_active", "X", "xi")}
+    out = {k: [] for k in ("c", "py", "status", "n_active", "n_general", "X", "xi")}
     zeros = np.zeros(m.n_w)
     for k in range(n_steps):
         xcg = x0 + k * dx
@@ -113,7 +113,9 @@ def closed_loop(py, cc: CController, road, n_steps=N_STEPS):
         out["c"].append(u)
         out["py"].append(np.asarray(py.step(meas), dtype=float))
         out["status"].append(status)
-        out["n_active"].append(cc.stats()["n_active"])
+        stats = cc.stats()
+        out["n_active"].append(stats["n_active"])
+        out["n_general"].append(stats["n_general"])
         out["X"].append(X.copy())
         out["xi"].append(xi)
         w1 = height(xcg + dx + m.corner_x)
@@ -159,6 +161,26 @@ def test_mpc_matches_python_in_closed_loop_with_active_constraints(mpc_pair, roa
     atol = FEAS_TOL * FORCE_LIMIT * float(np.sqrt(np.max(np.diag(H_inv)[u0])))
     _assert_match(res, atol)
     assert cc.stats()["saturated"] == st_py["force_bound_active_steps"]
+
+
+@pytest.fixture(scope="module")
+def mpc_stroke_pair(vehicle, actuator, tmp_path_factory):
+    """A 1 cm stroke limit with the 1.5 kN force bound: stroke rows bind together with force
+    bounds, including degenerate vertices (a stroke row whose forces all sit at a bound)."""
+    mpc = MPC(vehicle, actuator, preview=3.0, horizon=50, wheels="rigid", stroke=0.01)
+    return mpc, _exported(mpc, tmp_path_factory.mktemp("mpc_stroke") / "c")
+
+
+def test_mpc_matches_python_when_stroke_limits_and_force_bounds_bind(mpc_stroke_pair, road):
+    mpc, cc = mpc_stroke_pair
+    res = closed_loop(mpc, cc, road, n_steps=300)
+    assert np.all(res["status"] == STATUS["OK"])
+    assert mpc.stats()["fallbacks"] == 0
+    assert np.count_nonzero(res["n_general"]) >= 100  # stroke rows active
+    assert mpc.stats()["force_bound_active_steps"] >= 100
+    d = mpc_qp_data(mpc, SPEED)
+    atol = FEAS_TOL * FORCE_LIMIT * float(np.sqrt(np.max(np.diag(d["Hinv"])[d["u0"]])))
+    _assert_match(res, atol)
 
 
 def test_mpc_unconstrained_move_equals_the_lqr_move(mpc_pair, lqr_pair):

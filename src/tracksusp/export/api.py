@@ -164,6 +164,7 @@ def header_text(itf: Interface, summary: str, struct_fields: str, extra_defines:
         + "    int status;        /* status of the last step */\n"
         + "    int iterations;    /* QP iterations of the last step (0 for the LQR) */\n"
         + "    int n_active;      /* active constraints at the last step's solution */\n"
+        + "    int n_general;     /* of which general rows (MPC: stroke limits) */\n"
         + "    int max_iter;      /* iteration cap per step (MPC), settable after ctrl_init */\n"
         + struct_fields
         + "} ctrl_t;\n\n"

@@ -26,6 +26,7 @@ int ctrl_init(ctrl_t *c)
     c->status = CTRL_OK;
     c->iterations = 0;
     c->n_active = 0;
+    c->n_general = 0;
     c->max_iter = 0;
     return CTRL_OK;
 }

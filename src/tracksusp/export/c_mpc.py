@@ -34,8 +34,13 @@ The iteration cap (``c->max_iter``, default ``4 n_z`` as in Python): when it is 
 force limit (the dual iterates are the optimum of the problem with only the active rows, a
 relaxation, so this move satisfies the force bound but perhaps not every stroke row). The
 Python MPC hands such a sample to DAQP; a controller board can do the same with its own QP
-solver, or apply the clipped move. A degenerate active set (a new row dependent on the active
-ones) returns ``CTRL_SINGULAR`` with the same move.
+solver, or apply the clipped move. A new row that depends on the active ones (a degenerate
+vertex: a stroke row all of whose forces are at their bounds) is exchanged for the active row
+whose multiplier reaches zero first (Goldfarb–Idnani's dual step, which leaves ``z`` as it is);
+only when no row can leave does ``ctrl_step`` return ``CTRL_SINGULAR``, with the same move.
+Whatever the path, the solver stops only at a point that satisfies the optimality conditions
+(every row feasible to the tolerance, ``λ > 0`` on the active rows, which are tight), so the
+optimum reached is the QP's unique one.
 """
 
 from __future__ import annotations
@@ -53,6 +58,11 @@ __all__ = ["mpc_qp_data", "mpc_sources", "FEAS_TOL"]
 
 #: Feasibility tolerance of a row, relative to ``√M_rr`` (the Python dual solver's default).
 FEAS_TOL = 1e-9
+
+#: A row enters the active set's factor only if its pivot exceeds this fraction of ``M_rr``
+#: (the squared sine of its angle to the active rows, in the ``H⁻¹`` metric); below it the row
+#: counts as dependent and is exchanged (see the module docstring).
+PIVOT_TOL = 1e-10
 
 
 def mpc_qp_data(mpc: MPC, speed: float) -> dict:
@@ -353,6 +363,53 @@ static void update_delta(ctrl_t *c)
     }
 }
 
+/* row r enters the active set. A row (numerically) dependent on the active ones, c_r =
+   C_P' y (a degenerate vertex: e.g. every force in a stroke row at its bound), is exchanged
+   for the active row whose multiplier reaches zero first along lam_P - t y, lam_r = t, which
+   leaves z unchanged (Goldfarb-Idnani); repeated until r enters. Returns 0 when no active
+   row can leave (y <= 0: the rows are inconsistent) or the cap is reached. */
+static int enter(ctrl_t *c, int r, int *it)
+{
+    unsigned char keep[CTRL_MAXP];
+    double lam_r = 0.0;
+    int q;
+    for (;;) {
+        int k = c->n_act, qs = -1;
+        double t = 0.0, ymax = 0.0;
+        if (k >= CTRL_MAXP) return 0;
+        if (add_row(c, r)) break;
+        c->n_act = k; /* take r out again; rows 0..k-1 keep their factor */
+        c->in_act[r] = 0;
+        if (k == 0 || *it >= c->max_iter) return 0;
+        ++*it;
+        for (q = 0; q < k; ++q) c->w[q] = c->M[q][k];
+        ldl_solve(c, c->w, c->s);
+        for (q = 0; q < k; ++q) {
+            if (c->s[q] > ymax) ymax = c->s[q];
+            if (-c->s[q] > ymax) ymax = -c->s[q];
+        }
+        for (q = 0; q < k; ++q) {
+            if (c->s[q] > 1e-12 * ymax) {
+                double ratio = c->lam[q] / c->s[q];
+                if (qs < 0 || ratio < t) {
+                    t = ratio;
+                    qs = q;
+                }
+            }
+        }
+        if (qs < 0) return 0;
+        for (q = 0; q < k; ++q) {
+            c->lam[q] -= t * c->s[q];
+            if (c->lam[q] < 0.0) c->lam[q] = 0.0;
+            keep[q] = q != qs;
+        }
+        lam_r += t;
+        if (!compact(c, keep)) return 0;
+    }
+    c->lam[c->n_act - 1] = lam_r;
+    return 1;
+}
+
 /* one solve from the warm set (warm != 0) or cold; *it counts inner iterations */
 static int solve(ctrl_t *c, int warm, int *it, int *warm_used)
 {
@@ -401,13 +458,7 @@ static int solve(ctrl_t *c, int warm, int *it, int *warm_used)
             for (q = 0; q < c->n_act; ++q) keep[q] = c->act[q] != ROW_OPP[best];
             if (!compact(c, keep)) return CTRL_SINGULAR;
         }
-        if (c->n_act >= CTRL_MAXP || !add_row(c, best)) {
-            if (c->n_act > 0 && c->act[c->n_act - 1] == best) {
-                c->in_act[best] = 0;
-                c->n_act--;
-            }
-            return CTRL_SINGULAR;
-        }
+        if (!enter(c, best, it)) return CTRL_SINGULAR;
         /* inner loop (Lawson-Hanson): towards the solution on the active rows, lam >= 0 */
         while (*it < c->max_iter) {
             int allpos = 1;
@@ -450,6 +501,7 @@ int ctrl_init(ctrl_t *c)
     c->status = CTRL_OK;
     c->iterations = 0;
     c->n_active = 0;
+    c->n_general = 0;
     c->max_iter = CTRL_MAX_ITER;
     c->n_act = 0;
     c->warm = 0;
@@ -508,6 +560,8 @@ int ctrl_step(ctrl_t *c, const double *x, const double *preview, double *force)
     c->status = status;
     c->iterations = it;
     c->n_active = c->n_act;
+    c->n_general = 0;
+    for (i = 0; i < c->n_act; ++i) c->n_general += ROW_GEN[c->act[i]];
     return status;
 }
 """
@@ -544,7 +598,7 @@ def mpc_sources(mpc: MPC, speed: float) -> tuple[str, str, Interface]:
     )
     source = (
         '#include "controller.h"\n\n'
-        + f"#define PIVOT_TOL {c_double(1e-13)}\n\n"
+        + f"#define PIVOT_TOL {c_double(PIVOT_TOL)}\n\n"
         + "/* z_u = Z p, p = (1, x, preview); z scaled, slacks first */\n"
         + c_array("Z", d["Z"], "MPC map Z")
         + "/* A z_u + shift = V p */\n"

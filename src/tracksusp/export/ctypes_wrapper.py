@@ -37,6 +37,7 @@ _FIELDS = [
     ("status", ctypes.c_int),
     ("iterations", ctypes.c_int),
     ("n_active", ctypes.c_int),
+    ("n_general", ctypes.c_int),
     ("max_iter", ctypes.c_int),
 ]
 
