@@ -25,8 +25,8 @@ from tracksusp.active.mpc import MPC
 from tracksusp.cli import main
 from tracksusp.controller import ActuatorSpec, Measurement
 from tracksusp.design import m113
-from tracksusp.errors import NumericalError
-from tracksusp.export import STATUS, write_controller
+from tracksusp.errors import DesignError, NumericalError
+from tracksusp.export import STATUS, c_mpc, write_controller
 from tracksusp.export.c_mpc import FEAS_TOL, mpc_qp_data
 from tracksusp.export.ctypes_wrapper import CController, compile_shared, find_cc
 from tracksusp.export.emit import c_double
@@ -276,3 +276,10 @@ def test_cli_writes_compilable_c_and_refuses_foreign_folders(tmp_path, capsys):
     assert [p.name for p in foreign.iterdir()] == ["notes.txt"]
     assert main(["export-controller", "--controller", "lqg", "-o", str(tmp_path / "x")]) == 2
     assert not (tmp_path / "x").exists()
+
+
+def test_an_mpc_too_large_to_export_is_refused_before_its_data_are_built(mpc_pair, monkeypatch):
+    mpc, _ = mpc_pair
+    monkeypatch.setattr(c_mpc, "MAX_CONSTANTS", 1000)
+    with pytest.raises(DesignError, match="horizon"):
+        c_mpc.mpc_sources(mpc, SPEED)

@@ -134,8 +134,10 @@ def _doc(itf: Interface, summary: str) -> str:
         f"The preview model is built for CTRL_SPEED = {itf.speed:.6g} m/s; at another speed the\n"
         "preview points move, so export again.\n"
         "Status: CTRL_OK; CTRL_ITER_LIMIT (MPC: iteration cap hit, force = the current\n"
-        "iterate's first move clipped to the force limit); CTRL_SINGULAR (MPC: a degenerate\n"
-        "active set, force as for the cap); CTRL_BAD_INPUT (a NaN input: force = 0)."
+        "iterate's first move clipped to the force limit; the Python MPC hands such a sample\n"
+        "to DAQP: call your own QP solver or apply that move); CTRL_SINGULAR (MPC: a row that\n"
+        "depends on the active ones and no row can leave for it; force as for the cap);\n"
+        "CTRL_BAD_INPUT (a NaN input: force = 0, warm start forgotten)."
     )
 
 

@@ -54,10 +54,14 @@ from tracksusp.errors import DesignError, NumericalError, check_positive
 from tracksusp.export.api import Interface, header_text, interface, interface_source
 from tracksusp.export.emit import c_array, c_double, c_int_array
 
-__all__ = ["mpc_qp_data", "mpc_sources", "FEAS_TOL"]
+__all__ = ["mpc_qp_data", "mpc_sources", "FEAS_TOL", "PIVOT_TOL", "MAX_CONSTANTS"]
 
 #: Feasibility tolerance of a row, relative to ``√M_rr`` (the Python dual solver's default).
 FEAS_TOL = 1e-9
+
+#: Most numbers in ``H⁻¹`` and ``H⁻¹Aᵀ`` of an exported MPC (about 50 MB of C source; the
+#: M113's N = 50 needs 0.19 M).
+MAX_CONSTANTS = 2_000_000
 
 #: A row enters the active set's factor only if its pivot exceeds this fraction of ``M_rr``
 #: (the squared sine of its angle to the active rows, in the ``H⁻¹`` metric); below it the row
@@ -88,8 +92,15 @@ def mpc_qp_data(mpc: MPC, speed: float) -> dict:
         layout = build_layout(m, mpc.cost, mpc.P, mpc.horizon, "condensed", mpc.stroke)
         rp = mpc.road_terms(speed).preview
         rt = road_terms(layout, m, mpc.cost, rp, mpc.K, mpc.P)
+    n_z, n_a = layout.n_z, layout.n_a
+    if n_z * n_z + n_a * n_z > MAX_CONSTANTS:
+        raise DesignError(
+            "horizon",
+            mpc.horizon,
+            f"a horizon whose QP data fit an exported controller (H⁻¹ and H⁻¹Aᵀ: "
+            f"{n_z * n_z + n_a * n_z:,} numbers here, at most {MAX_CONSTANTS:,})",
+        )
     H = layout.H.toarray()
-    n_z = H.shape[0]
     try:
         fac = scipy.linalg.cho_factor(H)
     except np.linalg.LinAlgError:
@@ -97,7 +108,6 @@ def mpc_qp_data(mpc: MPC, speed: float) -> dict:
     Hinv = scipy.linalg.cho_solve(fac, np.eye(n_z))
     Hinv = 0.5 * (Hinv + Hinv.T)
     A = layout.A.toarray()
-    n_a = A.shape[0]
     n_x, n_xi = m.n_x, rt.preview.n_xi
     G = np.hstack([layout.g0[:, None], layout.Gx, rt.Gxi])  # g = G p
     S = np.hstack([np.zeros((n_a, 1)), layout.Ax, rt.Axi])  # shift = S p
@@ -413,7 +423,7 @@ static int enter(ctrl_t *c, int r, int *it)
 /* one solve from the warm set (warm != 0) or cold; *it counts inner iterations */
 static int solve(ctrl_t *c, int warm, int *it, int *warm_used)
 {
-    int q, tries;
+    int q, tries, solved = 1; /* lam solves the active rows' system (they are tight) */
     unsigned char keep[CTRL_MAXP];
     *warm_used = 0;
     if (!(warm && c->warm)) {
@@ -452,13 +462,14 @@ static int solve(ctrl_t *c, int warm, int *it, int *warm_used)
                 best = r;
             }
         }
-        if (best < 0) return CTRL_OK;
+        if (best < 0) return solved ? CTRL_OK : CTRL_ITER_LIMIT;
         if (*it >= c->max_iter) return CTRL_ITER_LIMIT;
         if (ROW_OPP[best] >= 0 && c->in_act[ROW_OPP[best]]) {
             for (q = 0; q < c->n_act; ++q) keep[q] = c->act[q] != ROW_OPP[best];
             if (!compact(c, keep)) return CTRL_SINGULAR;
         }
         if (!enter(c, best, it)) return CTRL_SINGULAR;
+        solved = 0;
         /* inner loop (Lawson-Hanson): towards the solution on the active rows, lam >= 0 */
         while (*it < c->max_iter) {
             int allpos = 1;
@@ -469,6 +480,7 @@ static int solve(ctrl_t *c, int warm, int *it, int *warm_used)
             for (q = 0; q < c->n_act; ++q) allpos &= c->s[q] > 0.0;
             if (allpos) {
                 for (q = 0; q < c->n_act; ++q) c->lam[q] = c->s[q];
+                solved = 1;
                 break;
             }
             for (q = 0; q < c->n_act; ++q) {
@@ -487,7 +499,10 @@ static int solve(ctrl_t *c, int warm, int *it, int *warm_used)
                 keep[q] = c->lam[q] > 1e-14 * lmax;
             }
             if (!compact(c, keep)) return CTRL_SINGULAR;
-            if (c->n_act == 0) break;
+            if (c->n_act == 0) {
+                solved = 1;
+                break;
+            }
         }
     }
 }
