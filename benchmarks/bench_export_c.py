@@ -19,10 +19,12 @@ Timed:
   whole step: state and preview from the measurement, solve, clip).
 
     python benchmarks/bench_export_c.py
+    python benchmarks/bench_export_c.py --saturated   # and a saturated case (no floor)
 """
 
 from __future__ import annotations
 
+import argparse
 import ctypes
 import os
 import sys
@@ -37,7 +39,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "src"))
 from tracksusp.active.lqr import LQR  # noqa: E402
 from tracksusp.active.mpc import MPC  # noqa: E402
 from tracksusp.controller import ActuatorSpec, Measurement  # noqa: E402
-from tracksusp.design import m113  # noqa: E402
+from tracksusp.design import as_design, m113  # noqa: E402
 from tracksusp.export import write_controller  # noqa: E402
 from tracksusp.export.ctypes_wrapper import CController, compile_shared  # noqa: E402
 from tracksusp.road import Iso8608Road  # noqa: E402
@@ -153,18 +155,32 @@ def call_overhead(cc: CController, n: int = 20000) -> float:
 
 
 def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument(
+        "--saturated",
+        action="store_true",
+        help="also the Marder (6 stations, 2 kN): most forces at the bound (no floor)",
+    )
+    args = parser.parse_args()
     v = m113()
     act = ActuatorSpec((1, 2, 3, 4, 5), FORCE_LIMIT, 10.0, replaces_damper=True)
     road = Iso8608Road("D", length=800.0, seed=2)
     ctrls = {
-        "lqr": LQR(v, act, preview=3.0, wheels="rigid"),
-        "mpc": MPC(v, act, preview=3.0, horizon=50, wheels="rigid"),
+        "lqr": (LQR(v, act, preview=3.0, wheels="rigid"), FORCE_LIMIT),
+        "mpc": (MPC(v, act, preview=3.0, horizon=50, wheels="rigid"), FORCE_LIMIT),
     }
+    if args.saturated:
+        marder = as_design("marder").vehicle
+        sat = ActuatorSpec(tuple(range(1, marder.n_stations + 1)), 2e3, 10.0, True)
+        ctrls["mpc, Marder 2 kN"] = (
+            MPC(marder, sat, preview=3.0, horizon=50, wheels="rigid"),
+            sat.force_limit,
+        )
     print(f"load average at start: {os.getloadavg()[0]:.2f}")
     rows = []
     ok = True
     with tempfile.TemporaryDirectory() as tmp:
-        for name, py in ctrls.items():
+        for name, (py, limit) in ctrls.items():
             folder = Path(tmp) / name
             write_controller(py, SPEED, folder)
             t0 = time.perf_counter()
@@ -173,7 +189,7 @@ def main() -> int:
             rec = closed_loop(py, cc, road)
             t_c, F = inside_c(folder, rec)
             same = np.array_equal(F, rec["u_c"])
-            diff = np.max(np.abs(rec["u_c"] - rec["u_py"]) / (np.abs(rec["u_py"]) + FORCE_LIMIT))
+            diff = np.max(np.abs(rec["u_c"] - rec["u_py"]) / (np.abs(rec["u_py"]) + limit))
             over = call_overhead(cc)
             cc.init()
             t_rep = []
@@ -193,7 +209,7 @@ def main() -> int:
                 (name, med_c, np.percentile(t_c, 95), t_c.max(), med_bind, binding.mean(),
                  med_ct, med_rep, over, med_py, med_py / med_c, diff, same, size, t_cc)
             )  # fmt: skip
-            ok &= med_c * 1e6 < FLOORS_US[name]
+            ok &= med_c * 1e6 < FLOORS_US.get(name, np.inf)
     head = (
         "| controller | C step median | p95 | max | median when rows bind (share) | "
         "ctypes step median: in the loop / replayed | bare ctypes call | Python step median | "
@@ -212,7 +228,8 @@ def main() -> int:
             f"{t_cc:.1f} s |" + ("" if same else " (replay forces differ!)")
         )
     for name, med_c, *_ in rows:
-        print(f"floor {name}: median C step {med_c * 1e6:.2f} µs < {FLOORS_US[name]:g} µs")
+        if name in FLOORS_US:
+            print(f"floor {name}: median C step {med_c * 1e6:.2f} µs < {FLOORS_US[name]:g} µs")
     print(f"load average at end: {os.getloadavg()[0]:.2f}")
     return 0 if ok else 1
 

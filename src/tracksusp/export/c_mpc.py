@@ -23,10 +23,10 @@ Per step (C): ``z_u = Z p``, ``v = V p`` — one matrix–vector product each, w
 step when no bound binds — then, if a row is violated, the same Lawson–Hanson iteration on the
 dual ``min ½λᵀMλ − λᵀb, λ ≥ 0`` (``M = C H⁻¹ Cᵀ`` on the active rows) as
 :class:`tracksusp.active.qp_solvers.DualActiveSetQP`: add the most violated row (violation
-relative to ``√M_rr`` above 1e-9), solve on the active rows (an ``LDLᵀ`` factor of ``M_PP``,
-extended by one row per addition, rebuilt after a removal), step back to keep ``λ ≥ 0``,
-warm-started from the previous step's active set (retried cold when the warm start does not
-converge). The result is the QP's unique optimum to rounding, so the first move equals the
+relative to ``√M_rr`` above 1e-9), solve on the active rows (an ``LDLᵀ`` factor of
+``M_PP``, extended by one row per addition, updated in O(|P|²) after a removal), step back
+to keep ``λ ≥ 0``; warm-started from the previous step's active set and its factor (``M``
+does not depend on the state), retried cold when the warm start does not converge. The result is the QP's unique optimum to rounding, so the first move equals the
 Python MPC's.
 
 The iteration cap (``c->max_iter``, default ``4 n_z`` as in Python): when it is hit,
@@ -214,11 +214,11 @@ _STRUCT = """\
     double s[CTRL_MAXP];
     double w[CTRL_MAXP];
     double dl[CTRL_MAXP];      /* D of the LDL' factor of M on the active rows */
-    double M[CTRL_MAXP][CTRL_MAXP];
+    double mrow[CTRL_MAXP];    /* M = C H^-1 C' between an entering row and the active ones */
     double L[CTRL_MAXP][CTRL_MAXP];
     int act[CTRL_MAXP];        /* active rows */
     int n_act;
-    int warm;                  /* act, M, L hold the last optimal step's active set */
+    int warm;                  /* act, L, dl hold the last optimal step's active set */
     unsigned char in_act[CTRL_NR];
 """
 
@@ -262,23 +262,50 @@ static double cdot(int r, const double *h)
     return adot(i, h);
 }
 
-/* LDL' of M on rows k0..n-1 of the active set (rows before k0 already factored) */
-static int ldl_from(ctrl_t *c, int k0)
+/* the LDL' factor gains the last active row, whose M entries are in mrow */
+static int ldl_append(ctrl_t *c)
 {
-    int k, j, l, n = c->n_act;
-    for (k = k0; k < n; ++k) {
-        double d = c->M[k][k];
-        for (j = 0; j < k; ++j) {
-            double acc = c->M[k][j];
-            for (l = 0; l < j; ++l) acc -= c->L[j][l] * c->w[l];
-            /* w[l] holds L[k][l] D[l] for l < j */
-            c->w[j] = acc;
-            c->L[k][j] = acc / c->dl[j];
-            d -= acc * c->L[k][j];
+    int k = c->n_act - 1, j, l;
+    double d = c->mrow[k];
+    for (j = 0; j < k; ++j) {
+        /* w[l] holds L[k][l] D[l] for l < j */
+        double acc = c->mrow[j];
+        for (l = 0; l < j; ++l) acc -= c->L[j][l] * c->w[l];
+        c->w[j] = acc;
+        c->L[k][j] = acc / c->dl[j];
+        d -= acc * c->L[k][j];
+    }
+    if (!(d > PIVOT_TOL * c->mrow[k])) return 0;
+    c->dl[k] = d;
+    c->L[k][k] = 1.0;
+    return 1;
+}
+
+/* active row k leaves: close the gap in L and D, then the trailing block takes the rank-1
+   term D_k l l' of the removed column l (Gill, Golub, Murray & Saunders 1974, method C1) */
+static int ldl_remove(ctrl_t *c, int k)
+{
+    int n = c->n_act, m = n - 1 - k, r, j;
+    double a = c->dl[k];
+    for (r = k + 1; r < n; ++r) c->w[r - k - 1] = c->L[r][k];
+    for (r = k + 1; r < n; ++r) {
+        for (j = 0; j < k; ++j) c->L[r - 1][j] = c->L[r][j];
+        for (j = k + 1; j <= r; ++j) c->L[r - 1][j - 1] = c->L[r][j];
+        c->dl[r - 1] = c->dl[r];
+        c->act[r - 1] = c->act[r];
+        c->lam[r - 1] = c->lam[r];
+    }
+    c->n_act = n - 1;
+    for (j = 0; j < m; ++j) {
+        double p = c->w[j], dj = c->dl[k + j], dn = dj + a * p * p, b;
+        if (!(dn > 0.0)) return 0;
+        b = p * a / dn;
+        a = dj * a / dn;
+        c->dl[k + j] = dn;
+        for (r = j + 1; r < m; ++r) {
+            c->w[r] -= p * c->L[k + r][k + j];
+            c->L[k + r][k + j] += b * c->w[r];
         }
-        if (!(d > PIVOT_TOL * c->M[k][k])) return 0;
-        c->dl[k] = d;
-        c->L[k][k] = 1.0;
     }
     return 1;
 }
@@ -299,7 +326,7 @@ static void ldl_solve(ctrl_t *c, const double *rhs, double *out)
     }
 }
 
-/* append row r to the active set with multiplier 0: M row/column, LDL' row */
+/* append row r to the active set with multiplier 0: its M entries, LDL' row */
 static int add_row(ctrl_t *c, int r)
 {
     int k = c->n_act, q;
@@ -307,41 +334,26 @@ static int add_row(ctrl_t *c, int r)
     double sr = ROW_SIGN[r];
     for (q = 0; q < k; ++q) {
         int rq = c->act[q];
-        double mq = ROW_SIGN[rq] * sr * cdot(rq, h);
-        c->M[k][q] = mq;
-        c->M[q][k] = mq;
+        c->mrow[q] = ROW_SIGN[rq] * sr * cdot(rq, h);
     }
-    c->M[k][k] = cdot(r, h);
+    c->mrow[k] = cdot(r, h);
     c->act[k] = r;
     c->lam[k] = 0.0;
     c->in_act[r] = 1;
     c->n_act = k + 1;
-    return ldl_from(c, k);
+    return ldl_append(c);
 }
 
-/* keep the active rows with keep[q] != 0 (in order); refactor */
+/* keep the active rows with keep[q] != 0 (in order), downdating the factor */
 static int compact(ctrl_t *c, const unsigned char *keep)
 {
-    int q, t, n = 0, old = c->n_act, first = old;
-    int idx[CTRL_MAXP];
-    for (q = 0; q < old; ++q) {
-        if (keep[q]) idx[n++] = q;
-        else {
-            c->in_act[c->act[q]] = 0;
-            if (first == old) first = n;
-        }
+    int q, ok = 1;
+    for (q = c->n_act - 1; q >= 0; --q) {
+        if (keep[q]) continue;
+        c->in_act[c->act[q]] = 0;
+        ok &= ldl_remove(c, q);
     }
-    for (q = 0; q < n; ++q) {
-        int a = idx[q];
-        c->act[q] = c->act[a];
-        c->lam[q] = c->lam[a];
-        for (t = 0; t <= q; ++t) {
-            c->M[q][t] = c->M[a][idx[t]];
-            c->M[t][q] = c->M[q][t];
-        }
-    }
-    c->n_act = n;
-    return ldl_from(c, first < n ? first : n);
+    return ok;
 }
 
 static void clear_active(ctrl_t *c)
@@ -392,7 +404,7 @@ static int enter(ctrl_t *c, int r, int *it)
         c->in_act[r] = 0;
         if (k == 0 || *it >= c->max_iter) return 0;
         ++*it;
-        for (q = 0; q < k; ++q) c->w[q] = c->M[q][k];
+        for (q = 0; q < k; ++q) c->w[q] = c->mrow[q];
         ldl_solve(c, c->w, c->s);
         for (q = 0; q < k; ++q) {
             if (c->s[q] > ymax) ymax = c->s[q];
