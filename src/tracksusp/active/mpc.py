@@ -8,10 +8,13 @@ term and the bounds change with the measured state and the road known ahead
 (:mod:`tracksusp.active.preview`). The solver (:mod:`tracksusp.active.qp_solvers`) is
 warm-started from the previous solution shifted by one sample.
 
-A failed solve (solver failure, non-finite result or a force bound violated beyond
-tolerance) never stops the run: the controller applies the preview LQR move for that sample
-(clipped to the force limit), and counts it (:meth:`MPC.stats` ``"fallbacks"``; the times are
-in ``"fallback_times"``).
+One path for trouble, two levels. The default ``dual`` solver hands a sample that exceeds
+its iteration cap or time budget, or stalls, to DAQP (:class:`~tracksusp.active.qp_solvers.
+DualActiveSetQP`); :meth:`MPC.stats` counts those handovers per reason (``"qp_handovers"``,
+``"qp_handovers_iterations"``, ``"qp_handovers_time"``, ``"qp_handovers_stall"``). A solve that
+still fails (solver failure, non-finite result or a force bound violated beyond tolerance)
+never stops the run: the controller applies the preview LQR move for that sample (clipped to
+the force limit), and counts it (``"fallbacks"``; the times are in ``"fallback_times"``).
 """
 
 from __future__ import annotations
@@ -23,7 +26,7 @@ from tracksusp.active.lqr import _corner_track, dlqr_gain
 from tracksusp.active.model import design_model
 from tracksusp.active.mpc_qp import build_layout, road_terms
 from tracksusp.active.preview import preview_kind, road_preview
-from tracksusp.active.qp_solvers import SOLVERS, make_solver
+from tracksusp.active.qp_solvers import HANDOVER_REASONS, SOLVERS, make_solver
 from tracksusp.controller import ActuatorSpec, Controller, Measurement
 from tracksusp.errors import DesignError, check_positive
 from tracksusp.geometry import hull_geometry
@@ -55,7 +58,9 @@ class MPC(Controller):
         QP solver (:data:`~tracksusp.active.qp_solvers.SOLVERS`); default
         :data:`DEFAULT_SOLVER`.
     solver_options : dict, optional
-        Options passed to the solver.
+        Options passed to the solver; for ``"dual"``: ``max_iter`` (active-set changes per
+        sample), ``time_budget`` (s per sample), ``fallback`` (the solver a sample is handed
+        to, default ``"daqp"``), ``tol``.
     stroke : float or array_like, optional
         Soft stroke limit per station (m), the same in compression and extension; default
         each station's jounce travel in compression and rebound travel in extension.
@@ -135,6 +140,7 @@ class MPC(Controller):
         self._steps = 0
         self._iters: list[int] = []
         self._bound_active = 0
+        self._handovers = dict.fromkeys(HANDOVER_REASONS, 0)
         self.last_plan = None
         if hasattr(self, "qp") and hasattr(self.qp, "reset"):
             self.qp.reset()
@@ -214,6 +220,8 @@ class MPC(Controller):
             ok = res.ok
         except (RuntimeError, ValueError, np.linalg.LinAlgError):
             ok, res = False, None
+        if res is not None and res.handover:
+            self._handovers[res.handover] += 1
         if not ok:
             self._fallbacks += 1
             self._fallback_times.append(float(m.t))
@@ -240,6 +248,8 @@ class MPC(Controller):
             "force_bound_active_steps": self._bound_active,
             "qp_iterations_median": float(np.median(it)),
             "qp_iterations_max": int(it.max()),
+            "qp_handovers": int(sum(self._handovers.values())),
+            **{f"qp_handovers_{k}": int(v) for k, v in self._handovers.items()},
             "solver": self.solver_name,
         }
 

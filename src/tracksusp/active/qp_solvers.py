@@ -28,16 +28,27 @@ name           layout      notes
 from __future__ import annotations
 
 import contextlib
+import math
 import os
+import time
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
+import scipy.linalg.blas
+import scipy.linalg.lapack
 
 from tracksusp.active.mpc_qp import QPLayout
 from tracksusp.errors import DesignError
 
-__all__ = ["QPResult", "SOLVERS", "make_solver", "CasadiQP", "DualActiveSetQP"]
+__all__ = [
+    "QPResult",
+    "SOLVERS",
+    "HANDOVER_REASONS",
+    "make_solver",
+    "CasadiQP",
+    "DualActiveSetQP",
+]
 
 #: Solver name -> layout it needs.
 SOLVERS = {
@@ -63,6 +74,9 @@ class QPResult:
     ok: bool
     iterations: int
     status: str = ""
+    #: Why the dual active-set solver handed this sample to its fallback (one of
+    #: :data:`HANDOVER_REASONS`), "" when it did not.
+    handover: str = ""
 
 
 def _default_options(name: str, layout: QPLayout) -> dict:
@@ -190,20 +204,49 @@ class CasadiQP:
         )
 
 
+#: Default iteration cap of the dual active-set solver per variable of the QP (active-set
+#: changes per solve; the saturated 6-wheel MPC of benchmarks/bench_mpc_saturated.py needs
+#: about 0.03 per variable warm-started and 0.3 from a cold start).
+DEFAULT_ITER_PER_VARIABLE = 1.0
+
+#: Default wall-clock budget of one dual active-set solve (s): one 50 Hz control sample.
+DEFAULT_TIME_BUDGET = 0.02
+
+#: Reasons for which the dual active-set solver hands a sample over to its fallback solver.
+HANDOVER_REASONS = ("iterations", "time", "stall")
+
+
 class DualActiveSetQP:
-    """Exact dual active-set solver for the condensed MPC QP with a constant Hessian.
+    """Exact dual active-set solver (Goldfarb–Idnani) for the condensed MPC QP with a constant
+    Hessian.
 
     Solves ``min ½zᵀHz + gᵀz`` s.t. ``lbx ≤ z ≤ ubx``, ``lba ≤ Az ≤ uba`` (``H`` positive
     definite, the same every call) through its dual. Every finite bound and constraint side
     is a row ``c_iᵀz ≤ d_i``; with ``z(λ) = z_u − H⁻¹Cᵀλ`` (``z_u = −H⁻¹g`` the unconstrained
     minimiser) the dual is ``min ½λᵀMλ − λᵀb`` over ``λ ≥ 0``, ``M = C H⁻¹ Cᵀ``,
     ``b = C z_u − d``, whose gradient is minus the primal constraint residual. ``H⁻¹``,
-    ``H⁻¹Cᵀ`` and ``M`` are formed once. A solve costs one matrix–vector product when the
-    unconstrained minimiser is feasible; otherwise a Lawson–Hanson active-set iteration
-    (add the most violated row, solve the small system on the active rows, step back to keep
-    ``λ ≥ 0`` and drop rows whose multiplier reaches zero) runs on the active rows only,
-    warm-started from the previous active set. The result is the exact QP solution (to
-    rounding) in a finite number of steps.
+    ``H⁻¹Cᵀ`` and ``M`` are formed once.
+
+    A solve costs one matrix–vector product when the unconstrained minimiser is feasible.
+    Otherwise Goldfarb and Idnani's dual iteration runs: the most violated row ``j`` (relative
+    to its scale ``sqrt(M_jj)``) enters; its multiplier grows along the direction that keeps
+    the active rows' residuals at zero, ``Δλ_P = −M_PP⁻¹ M_Pj``, either to the full step (row
+    ``j`` satisfied: it joins the active set) or to the partial step at which an active
+    multiplier reaches zero (that row leaves, and ``j`` continues). The dual objective rises
+    at every step, so no active set repeats. ``M_PP`` is kept as a Cholesky factor ``L``
+    updated in place: a row joins by appending one row to ``L`` (two triangular solves,
+    ``O(k²)``), a row leaves by deleting its row and column and restoring the trailing block by a
+    rank-one update (Givens rotations, :func:`scipy.linalg.qr_insert`). A row that depends on
+    the active ones (``M_jj − M_jPM_PP⁻¹M_Pj ≈ 0``) can only take a partial step, which removes
+    the dependence. The solve is warm-started from the previous active set and its factor
+    (unchanged when the set is the same), dropping rows whose multiplier would be negative.
+
+    Iteration cap, time budget, stall: a solve that needs more than ``max_iter`` active-set
+    changes, runs longer than ``time_budget`` seconds, or stalls (a row that can enter neither
+    by a full nor by a partial step: rounding in a degenerate active set) is handed over to
+    the ``fallback`` solver (DAQP), the result carries the reason in
+    :attr:`QPResult.handover`, and :attr:`handovers` counts it per reason. The next solve is
+    warm-started from the fallback's active set.
 
     Parameters
     ----------
@@ -212,11 +255,19 @@ class DualActiveSetQP:
     tol : float
         Feasibility tolerance on the rows, relative to each row's scale ``sqrt(M_ii)``.
     max_iter : int, optional
-        Active-set changes before giving up (default 4 × the number of variables).
+        Active-set changes per solve before handing over (default
+        :data:`DEFAULT_ITER_PER_VARIABLE` × the number of variables + 50).
+    time_budget : float
+        Wall-clock time per solve (s) before handing over; default
+        :data:`DEFAULT_TIME_BUDGET`; ``inf`` for none.
     fallback : str or None
-        CasADi solver used for a sample on which the iteration stalls or cycles (a degenerate
-        active set, e.g. nearly every force at its bound); ``None`` flags the result not ok
-        instead. Counted in :attr:`n_fallback`.
+        CasADi conic solver (condensed layout) that solves a handed-over sample; ``None``
+        returns the sample not ok instead (then the MPC applies its LQR move).
+    shift : bool
+        Warm-start from the previous active set shifted by one stage (the MPC's next sample:
+        the rows of ``u_k`` and of the stroke at ``k + 1`` become those of stage ``k − 1``,
+        the last stage's are repeated), refactorising ``M_PP`` once; ``False`` reuses the
+        previous set and its factor unchanged (the same QP solved again).
     """
 
     name = "dual"
@@ -226,10 +277,30 @@ class DualActiveSetQP:
         layout: QPLayout,
         tol: float = 1e-9,
         max_iter: int | None = None,
+        time_budget: float = DEFAULT_TIME_BUDGET,
         fallback: str | None = "daqp",
+        shift: bool = True,
     ):
         if layout.kind != "condensed":
             raise DesignError("solver", "dual", "a condensed QP layout")
+        if max_iter is not None and (
+            isinstance(max_iter, bool)
+            or not isinstance(max_iter, (int, np.integer))
+            or max_iter < 0
+        ):
+            raise DesignError("solver_options.max_iter", max_iter, "an integer >= 0")
+        if (
+            isinstance(time_budget, bool)
+            or not isinstance(time_budget, (int, float))
+            or not time_budget > 0
+        ):
+            raise DesignError("solver_options.time_budget", time_budget, "a time > 0 (s) or inf")
+        if fallback is not None and SOLVERS.get(fallback) != "condensed" or fallback == "dual":
+            raise DesignError(
+                "solver_options.fallback", fallback, "a condensed-layout CasADi solver or None"
+            )
+        if not isinstance(tol, (int, float)) or isinstance(tol, bool) or not tol > 0:
+            raise DesignError("solver_options.tol", tol, "a tolerance > 0")
         self.layout = layout
         H = layout.H.toarray()
         n = H.shape[0]
@@ -238,149 +309,350 @@ class DualActiveSetQP:
         self._Hinv = 0.5 * (Hinv + Hinv.T)
         A = layout.A.toarray()
         self._A = A
+        self._At = np.ascontiguousarray(A.T)
         C = np.vstack([np.eye(n), -np.eye(n), A, -A])
-        self._C = C
-        self._HinvCt = self._Hinv @ C.T  # (n, m)
-        self._M = C @ self._HinvCt  # (m, m)
-        self._scale = np.sqrt(np.maximum(np.diag(self._M), 1e-300))
+        HinvCt = self._Hinv @ C.T  # (n, m)
+        self._M = C @ HinvCt  # (m, m), symmetric: row j is column j
+        self._Mdiag = np.diag(self._M).copy()
+        self._scale = np.sqrt(np.maximum(self._Mdiag, 1e-300))
         self.tol = float(tol)
         self._tolv = self.tol * np.maximum(self._scale, 1e-300)
-        self.max_iter = int(max_iter) if max_iter is not None else 4 * n
+        self.max_iter = (
+            int(max_iter) if max_iter is not None else int(DEFAULT_ITER_PER_VARIABLE * n) + 50
+        )
+        self.time_budget = float(time_budget)
         self.fallback = fallback
         self._fallback_solver = None
-        self.n_fallback = 0
+        self.handovers = dict.fromkeys(HANDOVER_REASONS, 0)
         self._n = n
         self._na = A.shape[0]
-        self._active = np.zeros(0, dtype=int)
-        self._warm_used = False
+        self._m = C.shape[0]
+        # Cholesky factor of M_PP, padded with the identity to a fixed size (so that the BLAS
+        # triangular solves run on one contiguous array whatever the active-set size)
+        self._cap = n + 1
+        self._L = np.asfortranarray(np.eye(self._cap))
+        self._P = _EMPTY  # active rows, in the factor's order
+        self._pending: np.ndarray | None = None  # a warm set still to be factorised
+        self._buf = np.zeros(self._cap)
+        self._C = C  # (m, n)
+        self._HCt = np.ascontiguousarray(HinvCt.T)  # (m, n): row i is H⁻¹c_i
+        self.shift = bool(shift)
+        self._shift_to, self._last = _stage_shift(layout, n, A.shape[0])
+        self._inv_tol = 1.0 / self._tolv
+        # the condensed MPC's stroke rows come in pairs [Du, -S; Du, S]: A z from Du u and S s
+        nU = layout.u_index.size
+        h = A.shape[0] // 2
+        self._Du = self._S = None
+        self._nU = nU
+        if (
+            A.shape[0] == 2 * h
+            and h
+            and np.array_equal(A[:h, :nU], A[h:, :nU])
+            and np.array_equal(A[:h, nU:], -A[h:, nU:])
+        ):
+            self._Du = np.ascontiguousarray(A[:h, :nU])
+            self._S = np.ascontiguousarray(A[:h, nU:])
+
+    @property
+    def n_fallback(self) -> int:
+        """Samples handed over to the fallback solver (all reasons)."""
+        return int(sum(self.handovers.values()))
+
+    # ---- the factor of M_PP -----------------------------------------------------------------
+    def _clear(self) -> None:
+        k = self._P.size
+        if k:
+            self._L[:k, :k] = 0.0
+            self._L[np.arange(k), np.arange(k)] = 1.0
+        self._P = _EMPTY
+
+    def _forward(self, v: np.ndarray) -> np.ndarray:
+        """``L⁻¹ v`` for the active block (``v`` of the active size)."""
+        return self._trsv(v, 0)
+
+    def _backward(self, v: np.ndarray) -> np.ndarray:
+        """``L⁻ᵀ v`` for the active block."""
+        return self._trsv(v, 1)
+
+    def _trsv(self, v: np.ndarray, trans: int) -> np.ndarray:
+        k = v.size
+        if 3 * k < self._cap:  # small block: copy it (k²) rather than solve the padded one
+            return _dtrsv(np.asfortranarray(self._L[:k, :k]), v, lower=1, trans=trans)
+        buf = self._buf
+        buf[:k] = v
+        buf[k:] = 0.0
+        return _dtrsv(self._L, buf, lower=1, trans=trans)[:k]
+
+    def _append(self, j: int, y: np.ndarray, delta: float) -> None:
+        k = self._P.size
+        self._L[k, :k] = y
+        self._L[k, k] = math.sqrt(delta)
+        self._P = np.append(self._P, j)
+
+    def _drop(self, q: int) -> None:
+        """Remove the ``q``-th active row: delete its row and column of ``L`` and restore the
+        trailing block (``T Tᵀ + l lᵀ``, ``l`` the deleted column below the diagonal)."""
+        L = self._L
+        k = self._P.size
+        m = k - 1 - q
+        if m > 0:
+            col = L[q + 1 : k, q].copy()
+            L[q : k - 1, :k] = L[q + 1 : k, :k]
+            L[: k - 1, q : k - 1] = L[: k - 1, q + 1 : k]
+            T = L[q : k - 1, q : k - 1]
+            _, R = scipy.linalg.qr_insert(
+                np.eye(m), np.ascontiguousarray(T.T), col, m, which="row", check_finite=False
+            )
+            R = R[:m]
+            sign = np.where(np.diag(R) < 0.0, -1.0, 1.0)
+            L[q : k - 1, q : k - 1] = (sign[:, None] * R).T
+        L[k - 1, :k] = 0.0
+        L[:k, k - 1] = 0.0
+        L[k - 1, k - 1] = 1.0
+        self._P = np.delete(self._P, q)
+
+    def _factorise(self, P) -> None:
+        """Factor ``M_PP`` from scratch for the warm set ``P``, leaving out rows that depend on
+        the ones before them (LAPACK ``dpotrf``; after three dependent rows, one row at a time)."""
+        self._clear()
+        P = list(dict.fromkeys(int(i) for i in P))
+        for _ in range(3):
+            if not P:
+                return
+            a = np.array(P)
+            c, info = _dpotrf(self._M[np.ix_(a, a)], lower=1, clean=1)
+            if info == 0:
+                self._L[: a.size, : a.size] = c
+                self._P = a
+                return
+            if info < 0:
+                return
+            P.pop(info - 1)  # the leading minor of this order is singular: a dependent row
+        M, Md = self._M, self._Mdiag
+        for j in P:
+            if self._P.size:
+                y = self._forward(M[j, self._P])
+                delta = float(Md[j] - y @ y)
+            else:
+                y, delta = _EMPTY_F, float(Md[j])
+            if delta > _EPS_DEPENDENT * Md[j]:
+                self._append(j, y, delta)
+
+    def _shifted(self, P: np.ndarray) -> np.ndarray:
+        """The active rows ``P`` one stage on (see ``shift``)."""
+        to = self._shift_to[P]
+        return np.concatenate([to[to >= 0], P[self._last[P]]])
+
+    def _z(self, lam: np.ndarray, z_u: np.ndarray) -> np.ndarray:
+        """``z_u − H⁻¹C_Pᵀλ`` (``λ`` on the active rows)."""
+        if not self._P.size:
+            return z_u.copy()
+        return z_u - lam @ self._HCt[self._P]
+
+    def _Az(self, z: np.ndarray) -> np.ndarray:
+        if self._Du is None:
+            return self._A @ z
+        nU = self._nU
+        du = self._Du @ z[:nU]
+        ss = self._S @ z[nU:]
+        return np.concatenate([du + ss, du - ss])
 
     def _residual(self, z, d, out):
         """``C z − d`` into ``out`` without forming ``C z`` densely (box rows are ±z)."""
         n, na = self._n, self._na
-        Az = self._A @ z
+        Az = self._Az(z)
         np.subtract(z, d[:n], out=out[:n])
         np.subtract(-z, d[n : 2 * n], out=out[n : 2 * n])
         np.subtract(Az, d[2 * n : 2 * n + na], out=out[2 * n : 2 * n + na])
         np.subtract(-Az, d[2 * n + na :], out=out[2 * n + na :])
         return out
 
-    def _opposite(self, j: int) -> int:
+    def _multipliers(self, lam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """CasADi's ``lam_x, lam_a`` (positive at an upper bound, negative at a lower one)."""
         n, na = self._n, self._na
-        if j < 2 * n:
-            return j + n if j < n else j - n
-        k = j - 2 * n
-        return 2 * n + (k + na if k < na else k - na)
+        full = np.zeros(self._m)
+        if self._P.size:
+            full[self._P] = lam
+        return full[:n] - full[n : 2 * n], full[2 * n : 2 * n + na] - full[2 * n + na :]
 
+    # ---- solve -----------------------------------------------------------------------------
     def solve(self, g, lba, uba, lbx, ubx, z0=None, lam_x0=None, lam_a0=None) -> QPResult:
-        res = self._solve(g, lba, uba, lbx, ubx, warm=True)
-        if not res.ok and self._warm_used:  # a stale warm start can stall: retry cold
-            res2 = self._solve(g, lba, uba, lbx, ubx, warm=False)
-            res2.iterations += res.iterations
-            res = res2
-        if not res.ok and self.fallback:
-            # degenerate active sets (more active rows than the dual can tell apart) can make
-            # the iteration cycle: solve this sample with a general active-set solver
-            if self._fallback_solver is None:
-                self._fallback_solver = CasadiQP(self.layout, self.fallback)
-            res2 = self._fallback_solver.solve(g, lba, uba, lbx, ubx)
-            res2.iterations += res.iterations
-            res2.status = f"{self.fallback} (dual stalled: {res.status})"
-            self.n_fallback += 1
-            if res2.ok:
-                d = np.concatenate([ubx, -lbx, uba, -lba])
-                r = np.full(d.size, -np.inf)
-                fin = np.isfinite(d)
-                r[fin] = self._residual(res2.z, np.where(fin, d, 0.0), np.empty(d.size))[fin]
-                self._active = np.flatnonzero(r >= -self._tolv)
-            return res2
-        return res
-
-    def _solve(self, g, lba, uba, lbx, ubx, warm: bool) -> QPResult:
+        """Solve one sample (``z0`` and the multipliers are not used: the warm start is the
+        previous active set)."""
+        t0 = time.perf_counter()
         d = np.concatenate([ubx, -lbx, uba, -lba])
         infinite = ~np.isfinite(d)
         d[infinite] = 0.0
+        res, reason = self._solve(g, d, infinite, t0)
+        if reason is None:
+            return res
+        self.handovers[reason] += 1
+        if not self.fallback:
+            self._clear()
+            return QPResult(res.z, None, None, False, res.iterations, reason, reason)
+        if self._fallback_solver is None:
+            self._fallback_solver = CasadiQP(self.layout, self.fallback)
+        out = self._fallback_solver.solve(g, lba, uba, lbx, ubx)
+        out.iterations = res.iterations + max(out.iterations, 0)
+        out.handover = reason
+        out.status = f"{self.fallback} (dual: {reason})"
+        self._clear()
+        if out.ok and out.lam_x is not None and out.lam_a is not None:
+            self._pending = self._rows_of(out.lam_x, out.lam_a, infinite)
+        return out
+
+    def _rows_of(self, lam_x, lam_a, infinite) -> np.ndarray:
+        """The rows a solution's multipliers make active (CasADi signs)."""
+        lam = np.concatenate([lam_x, -lam_x, lam_a, -lam_a])
+        big = float(np.max(np.abs(lam))) if lam.size else 0.0
+        return np.flatnonzero((lam > 1e-12 * max(big, 1e-300)) & ~infinite)
+
+    def _solve(self, g, d, infinite, t0) -> tuple[QPResult, str | None]:
+        M, Md = self._M, self._Mdiag
+        inv_tol = self._inv_tol
         z_u = -self._Hinv @ g
-        M, HinvCt, C = self._M, self._HinvCt, self._C
-        tol = self._tolv
         r = np.empty(d.size)
-        # warm start from the previous active set: rows whose multiplier stays positive
-        P = [int(i) for i in self._active if not infinite[i]] if warm else []
-        self._warm_used = bool(P)
-        lam = np.zeros(0)
-        for _ in range(2):
-            if not P:
+        if self._pending is not None:
+            P = self._pending
+            self._pending = None
+            self._factorise(P[~infinite[P]])
+        elif self._P.size and self.shift:
+            P = self._shifted(self._P)
+            self._factorise(P[~infinite[P]])
+        elif self._P.size and np.any(infinite[self._P]):
+            self._factorise(self._P[~infinite[self._P]])
+        # warm start: the multipliers of the warm set on this sample's data, dropping rows that
+        # would need a negative one (a Lawson–Hanson step from λ = 0)
+        lam = _EMPTY_F
+        for _ in range(3):
+            if not self._P.size:
                 break
-            a = np.array(P)
-            bP = C[a] @ z_u - d[a]
-            lam = _solve_small(M[np.ix_(a, a)], bP)
-            if np.all(lam > 0.0):
+            bP = self._C[self._P] @ z_u - d[self._P]
+            lam = self._backward(self._forward(bP))
+            neg = np.flatnonzero(lam <= 0.0)
+            if neg.size == 0:
                 break
-            P = [p for p, li in zip(P, lam, strict=True) if li > 0.0]
-            lam = np.zeros(0)
+            for q in neg[::-1]:
+                self._drop(int(q))
+            lam = _EMPTY_F
         else:
-            P, lam = [], np.zeros(0)
-        if P and lam.size != len(P):
-            P, lam = [], np.zeros(0)
+            self._clear()
+        if lam.size != self._P.size:
+            self._clear()
+            lam = _EMPTY_F
         it = 0
-        seen: set = set()
+        budget, max_iter = self.time_budget, self.max_iter
+        reason = None
         while True:
-            key = frozenset(P)
-            if key in seen:  # cycling: give up on this sample
-                break
-            seen.add(key)
-            if P:
-                a = np.array(P)
-                z = z_u - HinvCt[:, a] @ lam
-            else:
-                z = z_u
+            z = self._z(lam, z_u)
             self._residual(z, d, r)
+            r *= inv_tol
             r[infinite] = -np.inf
-            if P:
-                r[a] = -np.inf
-            ratio = r / tol
-            j = int(np.argmax(ratio))
-            if ratio[j] <= 1.0:
-                self._active = np.array(P, dtype=int)
-                return QPResult(z, None, None, True, it, "optimal")
-            if it >= self.max_iter:
-                break
-            opp = self._opposite(j)
-            if opp in P:  # a row cannot be active with its opposite side
-                k = P.index(opp)
-                P.pop(k)
-                lam = np.delete(lam, k)
-            P.append(j)
-            lam = np.append(lam, 0.0)
-            # inner loop (Lawson–Hanson): towards the solution on P, keeping lam >= 0
-            while it < self.max_iter:
+            r[self._P] = -np.inf
+            j = int(np.argmax(r))
+            if r[j] <= 1.0:
+                lx, la = self._multipliers(lam)
+                return QPResult(z, lx, la, True, it, "optimal"), None
+            rj = float(r[j]) / inv_tol[j]
+            lam_j = 0.0
+            added = False
+            while True:  # row j enters: full step, or partial steps dropping active rows
+                if it >= max_iter:
+                    reason = "iterations"
+                    break
+                if time.perf_counter() - t0 > budget:
+                    reason = "time"
+                    break
                 it += 1
-                a = np.array(P)
-                s_ = _solve_small(M[np.ix_(a, a)], C[a] @ z_u - d[a])
-                if np.all(s_ > 0.0):
-                    lam = s_
+                P = self._P
+                if P.size:
+                    y = self._forward(M[j, P])
+                    delta = float(Md[j] - y @ y)
+                    rdir = self._backward(y)
+                else:
+                    y, rdir = _EMPTY_F, _EMPTY_F
+                    delta = float(Md[j])
+                t_full = rj / delta if delta > _EPS_DEPENDENT * Md[j] else math.inf
+                t_part, q = math.inf, -1
+                if rdir.size:
+                    cand = np.flatnonzero(rdir > 1e-12 * max(1.0, float(np.max(np.abs(rdir)))))
+                    if cand.size:
+                        ratios = lam[cand] / rdir[cand]
+                        iq = int(np.argmin(ratios))
+                        t_part, q = float(ratios[iq]), int(cand[iq])
+                if not (math.isfinite(t_full) or math.isfinite(t_part)):
+                    reason = "stall"  # row j can enter neither way: rounding in a degenerate set
                     break
-                neg = s_ <= 0.0
-                alpha = float(np.min(lam[neg] / (lam[neg] - s_[neg])))
-                lam = lam + alpha * (s_ - lam)
-                keep = lam > 1e-14 * max(1.0, float(np.abs(lam).max()))
-                keep &= ~(neg & (lam <= 1e-300))
-                P = [p for p, kk in zip(P, keep, strict=True) if kk]
-                lam = lam[keep]
-                if not P:
+                if t_full <= t_part:
+                    lam = np.maximum(lam - t_full * rdir, 0.0)
+                    self._append(j, y, delta)
+                    lam = np.append(lam, lam_j + t_full)
+                    added = True
                     break
-        self._active = np.zeros(0, dtype=int)
-        return QPResult(z, None, None, False, it, "stalled")
+                lam = np.maximum(lam - t_part * rdir, 0.0)
+                lam_j += t_part
+                rj -= t_part * delta
+                self._drop(q)
+                lam = np.delete(lam, q)
+            if not added:
+                break
+            if not np.all(np.isfinite(lam)):
+                reason = "stall"
+                break
+        return QPResult(z, None, None, False, it, reason), reason
 
     def reset(self) -> None:
         """Forget the warm-start active set."""
-        self._active = np.zeros(0, dtype=int)
+        self._clear()
+        self._pending = None
 
 
-def _solve_small(Maa: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    try:
-        return np.linalg.solve(Maa, rhs)
-    except np.linalg.LinAlgError:
-        return np.linalg.lstsq(Maa, rhs, rcond=None)[0]
+_EMPTY = np.zeros(0, dtype=int)
+_EMPTY_F = np.zeros(0)
+
+#: A row whose Schur complement ``M_jj − M_jP M_PP⁻¹ M_Pj`` is below this share of ``M_jj``
+#: depends on the active rows.
+_EPS_DEPENDENT = 1e-11
+
+
+def _stage_shift(layout: QPLayout, n: int, na: int) -> tuple[np.ndarray, np.ndarray]:
+    """Row maps for the shifted warm start: ``to[i]`` the row of the same kind one stage
+    earlier (-1 for stage 0), ``last[i]`` True on the last stage's rows (repeated)."""
+    N = layout.N
+    n_u = layout.u_index.shape[1] if layout.u_index.ndim == 2 else 0
+    m = 2 * n + 2 * na
+    to = np.arange(m)
+    last = np.zeros(m, dtype=bool)
+    n_s = n - N * n_u
+    if N < 2 or n_u == 0 or na != 2 * N * n_s:  # not the MPC's structure: no shift
+        return to, last
+    for base, width, per, stages in (
+        (0, n, n_u, N),  # upper bounds on z (u then slacks)
+        (n, n, n_u, N),  # lower bounds
+        (2 * n, na // 2, n_s, N),  # stroke rows (upper sides), then lower sides ...
+        (2 * n + na // 2, na // 2, n_s, N),
+        (2 * n + na, na // 2, n_s, N),
+        (2 * n + na + na // 2, na // 2, n_s, N),
+    ):
+        span = per * stages
+        idx = np.arange(base, base + span)
+        k = (idx - base) // per
+        to[idx] = np.where(k >= 1, idx - per, -1)
+        last[idx] = k == stages - 1
+        del width
+    return to, last
+
+
+def _dtrsv(a, x, lower=1, trans=0):
+    return scipy.linalg.blas.dtrsv(a, x, lower=lower, trans=trans)
+
+
+def _dpotrf(a, lower=1, clean=1):
+    return scipy.linalg.lapack.dpotrf(a, lower=lower, clean=clean)
+
+
+#: Options of the ``dual`` solver (:class:`DualActiveSetQP`).
+_DUAL_OPTIONS = ("tol", "max_iter", "time_budget", "fallback", "shift")
 
 
 def make_solver(layout: QPLayout, name: str, options: dict | None = None):
@@ -390,5 +662,11 @@ def make_solver(layout: QPLayout, name: str, options: dict | None = None):
     if SOLVERS[name] != layout.kind:
         raise DesignError("solver", name, f"a {layout.kind} layout solver")
     if name == "dual":
-        return DualActiveSetQP(layout, **(options or {}))
+        options = dict(options or {})
+        for k in options:
+            if k not in _DUAL_OPTIONS:
+                raise DesignError(
+                    f"solver_options.{k}", options[k], "one of " + ", ".join(_DUAL_OPTIONS)
+                )
+        return DualActiveSetQP(layout, **options)
     return CasadiQP(layout, name, options)
