@@ -6,7 +6,7 @@ plant), its MPC at every station with an explicit **10 kN** actuator (the old fi
 sized for the 11 t M113; the Marder's static station load is 21.5 kN, so the actuators
 saturate), 10 Hz lag, preview 3 m, N = 50 at dt = 0.02 s (306 QP variables, 1 812 dual rows),
 Bryson's-rule default weights. Closed loop on the nonlinear plant (:func:`tracksusp.simulate`)
-over ISO 8608 class E at 30 km/h (about 90 % of the steps with a force at its bound). Timed: the
+over ISO 8608 class F at 30 km/h (about 95 % of the steps with a force at its bound). Timed: the
 whole controller step ``MPC.plan`` (QP data, solve, move). Every QP of the run is recorded and
 solved again, in the same process, by CasADi's DAQP (condensed layout, the dual solver's
 handover target) and by the dual solver as it was before issue 12 (Lawson–Hanson on the active
@@ -14,7 +14,8 @@ block re-solved by ``np.linalg.solve`` at every inner iteration; kept below, ver
 :class:`OldDualQP`), each warm-started along the same sequence as it would be in the loop.
 
 Then the M113 problem of ``bench_mpc.py`` (1.5 kN, rigid wheels, class D at 30 km/h, 500 steps,
-median of 3 runs) with the new default solver, for the "no slower than before" check.
+median of 3 runs) with the new default solver, its QPs recorded and solved again by the old
+dual solver in the same run, for the "no slower than before" check.
 
     python benchmarks/bench_mpc_saturated.py           # about 2–4 min (the old solver is slow)
     python benchmarks/bench_mpc_saturated.py --quick   # 4 s drive, old solver on 40 QPs
@@ -44,6 +45,7 @@ from tracksusp.sim import simulate  # noqa: E402
 
 FORCE_LIMIT = 10e3
 SPEED = 30 / 3.6
+ROAD_CLASS = "F"
 
 
 class OldDualQP:
@@ -192,7 +194,7 @@ def saturated_run(duration: float):
         return U, res
 
     mpc.plan = timed_plan
-    road = Iso8608Road("E", 600.0, seed=3)
+    road = Iso8608Road(ROAD_CLASS, 600.0, seed=3)
     traj = simulate(v, road, SPEED, duration, "nonlinear", mpc, wheels="unsprung", dt=2e-3)
     return mpc, np.array(times), data, results, traj
 
@@ -218,18 +220,32 @@ def stats_ms(t):
     return float(np.median(t)), float(np.percentile(t, 99)), float(np.max(t))
 
 
-def m113_median(n_reps: int, n_steps: int) -> tuple[float, float]:
+def m113_median(n_reps: int, n_steps: int) -> dict:
+    """The bench_mpc.py problem: new dual step times (median of ``n_reps`` runs) and the old
+    dual solver on the same recorded QPs."""
     import bench_mpc
 
     road = Iso8608Road("D", 400.0, seed=2)
-    meds, p99s = [], []
     _, mpc = bench_mpc.problem("dual")
-    for _ in range(n_reps):
+    data = []
+    plan = mpc.plan
+
+    def recording(X, xi, speed):
+        data.append(mpc.qp_data(X, xi, speed))
+        return plan(X, xi, speed)
+
+    runs = []
+    for rep in range(n_reps):
         mpc.reset()
+        mpc.plan = recording if rep == 0 else plan
         times, *_ = bench_mpc.closed_loop(bench_mpc.tracksusp_step(mpc), mpc, road, n_steps)
-        meds.append(np.median(times))
-        p99s.append(np.percentile(times, 99))
-    return 1e3 * float(np.median(meds)), 1e3 * float(np.median(p99s))
+        runs.append(times)
+    mpc.plan = plan
+    runs.sort(key=np.median)
+    t_new = runs[len(runs) // 2]
+    t_old, _ = replay(OldDualQP(mpc.layout), data)
+    t_solve, _ = replay(type(mpc.qp)(mpc.layout), data)
+    return {"new": t_new, "old_solve": t_old, "new_solve": t_solve}
 
 
 def main(argv=None) -> int:
@@ -280,8 +296,13 @@ def main(argv=None) -> int:
         f"{'PASS' if p99_n < 10 else 'FAIL'}",
         flush=True,
     )
-    m_med, m_p99 = m113_median(1 if args.quick else 3, 100 if args.quick else 500)
-    print(f"M113 (bench_mpc problem), new dual: median {m_med:.3f} ms, p99 {m_p99:.3f} ms")
+    m = m113_median(1 if args.quick else 3, 100 if args.quick else 500)
+    a, b, c = stats_ms(m["new"]), stats_ms(m["new_solve"]), stats_ms(m["old_solve"])
+    print(f"M113 (bench_mpc problem), new dual, MPC.plan: median {a[0]:.3f} ms, p99 {a[1]:.3f} ms")
+    print(
+        f"  QP solve only on the recorded QPs: new median {b[0]:.3f} ms (p99 {b[1]:.3f}), old "
+        f"median {c[0]:.3f} ms (p99 {c[1]:.3f}); old / new {c[0] / b[0]:.2f}x"
+    )
     return 0
 
 

@@ -8,7 +8,9 @@ sensor          signal                                      default noise (assum
 gyro            hull pitch rate ``phi_dot``                 0.002 rad/s
 accelerometer   vertical acceleration at the CG ``z_acc``   0.05 m/s²
 potentiometers  suspension deflection ``defl[i]``, all      0.5 mm
-load cells      delivered actuator force ``f[i]`` (lag)     20 N
+load cells      delivered actuator force ``f[i]`` (lag)     0.2 % of the force limit
+                                                            (20.6 N for the M113's
+                                                            10.3 kN, 56 N for the Marder)
 =============== =========================================== ===========================
 
 Neither the hull's absolute position nor the road is measured. The estimator's model is the
@@ -41,10 +43,15 @@ from tracksusp.errors import DesignError, NumericalError, check_nonnegative, che
 from tracksusp.road import iso8608_gd
 from tracksusp.vehicle import Vehicle
 
-__all__ = ["LQG", "DEFAULT_NOISE", "kalman_gains"]
+__all__ = ["LQG", "DEFAULT_NOISE", "FORCE_NOISE_SHARE", "kalman_gains"]
 
-#: Default sensor noise standard deviations (SI), assumptions.
+#: Default sensor noise standard deviations (SI), assumptions. ``force`` is the value for a
+#: 10 kN actuator: a load cell's noise is a share of its full scale, so the default scales with
+#: the force limit (:data:`FORCE_NOISE_SHARE`).
 DEFAULT_NOISE = {"pitch_rate": 0.002, "acc": 0.05, "defl": 0.5e-3, "force": 20.0}
+
+#: Default load-cell noise as a share of the actuator force limit.
+FORCE_NOISE_SHARE = 0.002
 
 _ISO_N0 = 0.1
 _ISO_NMIN = 0.011
@@ -88,7 +95,8 @@ class LQG(Controller):
         Sample time (s).
     noise : dict, optional
         Sensor noise standard deviations: ``pitch_rate`` (rad/s), ``acc`` (m/s²), ``defl`` (m),
-        ``force`` (N); missing keys take :data:`DEFAULT_NOISE`.
+        ``force`` (N); missing keys take :data:`DEFAULT_NOISE`, ``force`` its share
+        :data:`FORCE_NOISE_SHARE` of the actuator's force limit.
     road_class : str
         ISO 8608 class of the road model (``"A"``..``"H"``).
     process_noise : float
@@ -120,7 +128,8 @@ class LQG(Controller):
     ):
         if tuple(dofs) != ("bounce", "pitch"):
             raise DesignError("dofs", dofs, "('bounce', 'pitch') for LQG")
-        noise = {**DEFAULT_NOISE, **(noise or {})}
+        scaled = {"force": FORCE_NOISE_SHARE * float(actuator.force_limit)}
+        noise = {**DEFAULT_NOISE, **scaled, **(noise or {})}
         for k, v in noise.items():
             if k not in DEFAULT_NOISE:
                 raise DesignError(f"noise.{k}", v, "one of " + ", ".join(DEFAULT_NOISE))

@@ -209,8 +209,10 @@ class CasadiQP:
 #: about 0.03 per variable warm-started and 0.3 from a cold start).
 DEFAULT_ITER_PER_VARIABLE = 1.0
 
-#: Default wall-clock budget of one dual active-set solve (s): one 50 Hz control sample.
-DEFAULT_TIME_BUDGET = 0.02
+#: Default wall-clock budget of one dual active-set solve (s): 2.5 samples at 50 Hz, about what
+#: DAQP itself takes on the saturated 6-wheel QP (so a pathological sample costs at most about
+#: twice DAQP's time; a tighter budget trips on a busy machine, where the fallback is no faster).
+DEFAULT_TIME_BUDGET = 0.05
 
 #: Reasons for which the dual active-set solver hands a sample over to its fallback solver.
 HANDOVER_REASONS = ("iterations", "time", "stall")

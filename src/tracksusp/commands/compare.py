@@ -113,6 +113,8 @@ def run(args) -> int:
             print_json(rows)
         return 0
     _print_table(design.name, table)
+    for w in runs.warnings:
+        print(f"warning: {w}")
     if ride is not None:
         print("\nride-limited speed (6 W absorbed power at the driver):")
         for _, r in ride.iterrows():

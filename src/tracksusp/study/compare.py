@@ -20,9 +20,15 @@ Columns (SI; see :data:`COLUMNS`): ``road``, ``speed`` (m/s), ``speed_kmh``, ``c
 mechanical power the actuators deliver, both sides; negative for dampers), ``power_abs_mean``
 (W, mean of its magnitude), ``saturated_fraction`` (fraction of the time an actuator
 command is at the force limit), ``liftoff_fraction`` (station-time with a wheel off the
-ground), ``fallbacks`` (MPC steps that fell back to the LQR), and the reductions against the
-passive vehicle on the same road and speed, ``pitch_acc_reduction`` and
-``absorbed_power_reduction`` (``1 − value/passive``).
+ground), ``fallbacks`` (MPC steps that fell back to the LQR), ``qp_handovers`` (MPC samples
+the dual active-set QP handed to DAQP: iteration cap, time budget or stall), the reductions
+against the passive vehicle on the same road and speed, ``pitch_acc_reduction`` and
+``absorbed_power_reduction`` (``1 − value/passive``), and ``warning`` (plain English, empty
+when nothing is wrong): a controller whose absorbed power or pitch-acceleration r.m.s. is more
+than :data:`WORSE_MARGIN` above the passive vehicle's is flagged, since its settings (for an
+LQG the sensor noise, road model and weights; for every model-based controller the weights and
+actuator) then make the design worse than no control at all. :attr:`Comparison.warnings`
+collects those sentences.
 """
 
 from __future__ import annotations
@@ -49,6 +55,7 @@ from tracksusp.vehicle import Vehicle
 
 __all__ = [
     "COLUMNS",
+    "WORSE_MARGIN",
     "RoadSpec",
     "ComparisonRun",
     "Comparison",
@@ -56,6 +63,7 @@ __all__ = [
     "run_comparison",
     "comparison_table",
     "compare",
+    "comparison_warnings",
     "pitch_acc_psd",
 ]
 
@@ -80,9 +88,23 @@ COLUMNS = (
     "saturated_fraction",
     "liftoff_fraction",
     "fallbacks",
+    "qp_handovers",
     "pitch_acc_reduction",
     "absorbed_power_reduction",
+    "warning",
 )
+
+#: A controller whose absorbed power or pitch-acceleration r.m.s. exceeds the passive
+#: vehicle's by more than this fraction (same road and speed) gets a warning.
+WORSE_MARGIN = 0.05
+
+#: What to check when a controller of this type makes the ride worse than passive.
+_ADVICE = {
+    "lqg": "check its Kalman filter settings ([controllers.lqg] noise, road_class, "
+    "process_noise) and weights for this vehicle",
+    "skyhook": "check its damping (c_sky, c_min, c_max) for this vehicle",
+}
+_ADVICE_DEFAULT = "check its weights and the actuator ([active] force_limit) for this vehicle"
 
 #: Signals kept from each run for figures (time histories, PSDs).
 KEPT_SIGNALS = ("phi", "phi_acc", "z_acc", "acc_driver")
@@ -113,6 +135,13 @@ class Comparison(list):
     def table(self) -> pd.DataFrame:
         """The comparison table (:func:`comparison_table`, columns :data:`COLUMNS`)."""
         return comparison_table(self)
+
+    @property
+    def warnings(self) -> list[str]:
+        """Plain-English warnings, one per road, speed and controller that makes the ride worse
+        than the passive vehicle (see :data:`WORSE_MARGIN`); empty when there is none."""
+        kinds = {r.controller: r.stats.get("kind", r.controller) for r in self}
+        return comparison_warnings(self.table(), kinds)
 
     def plot(self, metric: str = "pitch_acc_reduction"):
         """Bar chart of ``metric`` (a reduction against passive) per road, speed and controller
@@ -261,6 +290,7 @@ def run_comparison(
                 met = ride_metrics(traj, vehicle, settle=s)
                 stats = dict(traj.meta.get("controller_stats") or {})
                 stats["saturated_fraction"] = _saturated_fraction(traj, c)
+                stats["kind"] = _kind(c)
                 kept = {n: np.asarray(traj[n]) for n in KEPT_SIGNALS if n in traj}
                 runs.append(ComparisonRun(case.name, v, cname, met, traj.t, kept, stats, s))
                 if progress is not None:
@@ -332,6 +362,7 @@ def comparison_table(runs: list[ComparisonRun]) -> pd.DataFrame:
                 "saturated_fraction": r.stats.get("saturated_fraction", 0.0),
                 "liftoff_fraction": m.get("liftoff_fraction", 0.0),
                 "fallbacks": int(r.stats.get("fallbacks", 0)),
+                "qp_handovers": int(r.stats.get("qp_handovers", 0)),
             }
         )
     df = pd.DataFrame(rows)
@@ -347,7 +378,69 @@ def comparison_table(runs: list[ComparisonRun]) -> pd.DataFrame:
             for rd, sp in zip(df["road"], df["speed"], strict=True)
         ]
         df[out] = 1.0 - df[col] / np.asarray(ref, dtype=float)
+    df["warning"] = [
+        _warning(c, a, p)
+        for c, a, p in zip(
+            df["controller"],
+            df["absorbed_power_reduction"],
+            df["pitch_acc_reduction"],
+            strict=True,
+        )
+    ]
     return df[list(COLUMNS)]
+
+
+def _kind(controller) -> str:
+    """``"lqg"``, ``"lqr"``, ``"mpc"``, ``"skyhook"`` or ``"passive"`` (for the advice)."""
+    name = type(controller).__name__.lower()
+    return name if name in ("lqg", "lqr", "mpc", "skyhook", "passive") else "other"
+
+
+def _warning(controller: str, power_red: float, pitch_red: float) -> str:
+    """The table's warning for one row (see :data:`WORSE_MARGIN`)."""
+    if controller == "passive":
+        return ""
+    worse = []
+    for what, red in (("absorbed power", power_red), ("pitch acceleration", pitch_red)):
+        if math.isfinite(red) and -red > WORSE_MARGIN:
+            worse.append(f"{what} {100 * -red:+.0f} %")
+    if not worse:
+        return ""
+    return "worse than passive: " + ", ".join(worse)
+
+
+def comparison_warnings(table: pd.DataFrame, kinds: dict | None = None) -> list[str]:
+    """The warnings of a comparison table (its ``warning`` column) as sentences.
+
+    Each names the controller, road and speed, the metric against the passive vehicle's
+    (absorbed power at the driver in W, pitch-acceleration r.m.s. in rad/s²) and what to check.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`comparison_table`'s table.
+    kinds : dict, optional
+        Controller name -> type (``"lqg"``, ``"skyhook"``...) for the advice; default the name.
+    """
+    if table.empty or "warning" not in table:
+        return []
+    base = table[table["controller"] == "passive"].set_index(["road", "speed"])
+    out = []
+    for r in table.itertuples(index=False):
+        if not r.warning:
+            continue
+        ref = base.loc[(r.road, r.speed)] if (r.road, r.speed) in base.index else None
+        detail = f"absorbed power {r.absorbed_power:.3g} W"
+        detail += f" against {ref.absorbed_power:.3g} W passive" if ref is not None else ""
+        detail += f", pitch acceleration {r.pitch_acc_rms:.3g} rad/s²"
+        detail += f" against {ref.pitch_acc_rms:.3g} rad/s²" if ref is not None else ""
+        kind = (kinds or {}).get(r.controller, r.controller)
+        advice = _ADVICE.get(kind, _ADVICE_DEFAULT)
+        out.append(
+            f"{r.controller} makes the ride worse than the passive vehicle on {r.road} at "
+            f"{r.speed_kmh:.0f} km/h ({detail}): {advice}."
+        )
+    return out
 
 
 def compare(
