@@ -255,6 +255,11 @@ def main(argv=None) -> int:
     duration = 4.0 if args.quick else 10.0
     n_old = 40 if args.quick else None
 
+    print(
+        f"load average {os.getloadavg()[0]:.1f} (2-core machine shared), OPENBLAS_NUM_THREADS="
+        f"{os.environ.get('OPENBLAS_NUM_THREADS', 'unset')}",
+        flush=True,
+    )
     mpc, t_new, data, res_new, traj = saturated_run(duration)
     st = mpc.stats()
     layout = mpc.layout
@@ -297,6 +302,7 @@ def main(argv=None) -> int:
         flush=True,
     )
     m = m113_median(1 if args.quick else 3, 100 if args.quick else 500)
+    print(f"load average at the end {os.getloadavg()[0]:.1f}")
     a, b, c = stats_ms(m["new"]), stats_ms(m["new_solve"]), stats_ms(m["old_solve"])
     print(f"M113 (bench_mpc problem), new dual, MPC.plan: median {a[0]:.3f} ms, p99 {a[1]:.3f} ms")
     print(

@@ -20,8 +20,10 @@ name           layout      notes
 ``piqp``       sparse      proximal interior point
 ``qrqp``       sparse      CasADi's own active-set solver
 ``highs``      sparse      HiGHS' QP solver
-``dual``       condensed   dual active set on the precomputed inverse Hessian (numpy;
-                           exact; no per-call factorisation)
+``dual``       condensed   dual active set (Goldfarb–Idnani) on the precomputed inverse
+                           Hessian with an updated Cholesky factor of the active block
+                           (numpy/BLAS; exact); hands a sample over to DAQP past its
+                           iteration cap or time budget, or on a stall (counted)
 =============  ==========  ==============================================================
 """
 
@@ -240,8 +242,9 @@ class DualActiveSetQP:
     ``O(k²)``), a row leaves by deleting its row and column and restoring the trailing block by a
     rank-one update (Givens rotations, :func:`scipy.linalg.qr_insert`). A row that depends on
     the active ones (``M_jj − M_jPM_PP⁻¹M_Pj ≈ 0``) can only take a partial step, which removes
-    the dependence. The solve is warm-started from the previous active set and its factor
-    (unchanged when the set is the same), dropping rows whose multiplier would be negative.
+    the dependence. The solve is warm-started from the previous active set shifted by one stage
+    (``shift``; one ``dpotrf`` of the shifted block) or unshifted with its factor unchanged,
+    dropping rows whose multiplier would be negative on the new data.
 
     Iteration cap, time budget, stall: a solve that needs more than ``max_iter`` active-set
     changes, runs longer than ``time_budget`` seconds, or stalls (a row that can enter neither
@@ -534,8 +537,11 @@ class DualActiveSetQP:
             neg = np.flatnonzero(lam <= 0.0)
             if neg.size == 0:
                 break
-            for q in neg[::-1]:
-                self._drop(int(q))
+            if neg.size > 2:  # many rows leave: one factorisation, not many rank-one updates
+                self._factorise(np.delete(self._P, neg))
+            else:
+                for q in neg[::-1]:
+                    self._drop(int(q))
             lam = _EMPTY_F
         else:
             self._clear()
