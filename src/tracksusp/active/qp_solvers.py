@@ -236,8 +236,8 @@ class DualActiveSetQP:
     to its scale ``sqrt(M_jj)``) enters; its multiplier grows along the direction that keeps
     the active rows' residuals at zero, ``Δλ_P = −M_PP⁻¹ M_Pj``, either to the full step (row
     ``j`` satisfied: it joins the active set) or to the partial step at which an active
-    multiplier reaches zero (that row leaves, and ``j`` continues). The dual objective rises
-    at every step, so no active set repeats. ``M_PP`` is kept as a Cholesky factor ``L``
+    multiplier reaches zero (that row leaves, and ``j`` continues). The dual objective never
+    falls and rises with every full step (Goldfarb and Idnani 1983), so the iteration ends. ``M_PP`` is kept as a Cholesky factor ``L``
     updated in place: a row joins by appending one row to ``L`` (two triangular solves,
     ``O(k²)``), a row leaves by deleting its row and column and restoring the trailing block by a
     rank-one update (Givens rotations, :func:`scipy.linalg.qr_insert`). A row that depends on
@@ -314,7 +314,6 @@ class DualActiveSetQP:
         self._Hinv = 0.5 * (Hinv + Hinv.T)
         A = layout.A.toarray()
         self._A = A
-        self._At = np.ascontiguousarray(A.T)
         C = np.vstack([np.eye(n), -np.eye(n), A, -A])
         HinvCt = self._Hinv @ C.T  # (n, m)
         self._M = C @ HinvCt  # (m, m), symmetric: row j is column j

@@ -24,8 +24,9 @@ ground), ``fallbacks`` (MPC steps that fell back to the LQR), ``qp_handovers`` (
 the dual active-set QP handed to DAQP: iteration cap, time budget or stall), the reductions
 against the passive vehicle on the same road and speed, ``pitch_acc_reduction`` and
 ``absorbed_power_reduction`` (``1 − value/passive``), and ``warning`` (plain English, empty
-when nothing is wrong): a controller whose absorbed power or pitch-acceleration r.m.s. is more
-than :data:`WORSE_MARGIN` above the passive vehicle's is flagged, since its settings (for an
+when nothing is wrong): a controller whose absorbed power (by more than
+:data:`WORSE_POWER_FLOOR` too) or pitch-acceleration r.m.s. is more than :data:`WORSE_MARGIN`
+above the passive vehicle's is flagged, since its settings (for an
 LQG the sensor noise, road model and weights; for every model-based controller the weights and
 actuator) then make the design worse than no control at all. :attr:`Comparison.warnings`
 collects those sentences.
@@ -56,6 +57,7 @@ from tracksusp.vehicle import Vehicle
 __all__ = [
     "COLUMNS",
     "WORSE_MARGIN",
+    "WORSE_POWER_FLOOR",
     "RoadSpec",
     "ComparisonRun",
     "Comparison",
@@ -97,6 +99,10 @@ COLUMNS = (
 #: A controller whose absorbed power or pitch-acceleration r.m.s. exceeds the passive
 #: vehicle's by more than this fraction (same road and speed) gets a warning.
 WORSE_MARGIN = 0.05
+
+#: ... and, for absorbed power, by more than this much (W): 1/60 of the 6 W NRMM limit, below
+#: which a threefold rise of a negligible power (0.01 W to 0.03 W) is no practical loss.
+WORSE_POWER_FLOOR = 0.1
 
 #: What to check when a controller of this type makes the ride worse than passive.
 _ADVICE = {
@@ -378,12 +384,14 @@ def comparison_table(runs: list[ComparisonRun]) -> pd.DataFrame:
             for rd, sp in zip(df["road"], df["speed"], strict=True)
         ]
         df[out] = 1.0 - df[col] / np.asarray(ref, dtype=float)
+    p_ref = df["absorbed_power"] / (1.0 - df["absorbed_power_reduction"])
     df["warning"] = [
-        _warning(c, a, p)
-        for c, a, p in zip(
+        _warning(c, a, p, dp)
+        for c, a, p, dp in zip(
             df["controller"],
             df["absorbed_power_reduction"],
             df["pitch_acc_reduction"],
+            df["absorbed_power"] - p_ref,
             strict=True,
         )
     ]
@@ -396,13 +404,17 @@ def _kind(controller) -> str:
     return name if name in ("lqg", "lqr", "mpc", "skyhook", "passive") else "other"
 
 
-def _warning(controller: str, power_red: float, pitch_red: float) -> str:
-    """The table's warning for one row (see :data:`WORSE_MARGIN`)."""
+def _warning(controller: str, power_red: float, pitch_red: float, power_rise: float) -> str:
+    """The table's warning for one row (see :data:`WORSE_MARGIN`, :data:`WORSE_POWER_FLOOR`)."""
     if controller == "passive":
         return ""
     worse = []
-    for what, red in (("absorbed power", power_red), ("pitch acceleration", pitch_red)):
-        if math.isfinite(red) and -red > WORSE_MARGIN:
+    power_matters = math.isfinite(power_rise) and power_rise > WORSE_POWER_FLOOR
+    for what, red, matters in (
+        ("absorbed power", power_red, power_matters),
+        ("pitch acceleration", pitch_red, True),
+    ):
+        if matters and math.isfinite(red) and -red > WORSE_MARGIN:
             worse.append(f"{what} {100 * -red:+.0f} %")
     if not worse:
         return ""
