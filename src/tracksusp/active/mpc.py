@@ -240,6 +240,11 @@ class MPC(Controller):
         return u
 
     def stats(self) -> dict:
+        """Run statistics since :meth:`reset`: ``steps``; ``fallbacks`` (samples given the
+        LQR move) and their ``fallback_times`` (s); ``force_bound_active_steps``; the QP's
+        ``qp_iterations_median`` and ``qp_iterations_max`` (active-set changes); ``qp_handovers``
+        (samples the ``dual`` solver handed to DAQP) and per reason ``qp_handovers_iterations``,
+        ``qp_handovers_time``, ``qp_handovers_stall``; ``solver``."""
         it = np.asarray(self._iters) if self._iters else np.zeros(1)
         return {
             "steps": self._steps,
