@@ -33,7 +33,7 @@ LAZY_THIRD_PARTY = frozenset({"distributed", "tqdm", "casadi", "pandas"})
 
 #: Layers that must not import the higher layers listed with them.
 LOWER_LAYERS = ("linear", "sim", "road", "ride")
-HIGHER_LAYERS = ("study", "report", "paper", "active", "commands", "cli")
+HIGHER_LAYERS = ("study", "report", "paper", "active", "export", "commands", "cli")
 
 
 def _module_name(path: Path) -> str:
@@ -198,3 +198,19 @@ def test_active_holds_controllers_only():
             assert not any(d.startswith("tracksusp.study") for d in _graph()[mod]), mod
     for gone in ("bands", "modal", "road_phasor", "active.base", "active.compare"):
         assert f"tracksusp.{gone}" not in MODULES, gone
+
+
+def test_export_sits_between_controllers_and_cli():
+    """The C exporter reads controllers (active) and writes files; no study, report or CLI."""
+    assert "tracksusp.export" in MODULES
+    for mod in MODULES:
+        if mod.startswith("tracksusp.export"):
+            bad = [
+                d
+                for d in _graph()[mod]
+                if d.split(".")[1] in ("study", "report", "commands", "cli")
+            ]
+            assert not bad, (mod, bad)
+    for mod in MODULES:
+        if mod.startswith(("tracksusp.active", "tracksusp.sim", "tracksusp.linear")):
+            assert not any(d.startswith("tracksusp.export") for d in _graph()[mod]), mod
