@@ -34,6 +34,7 @@ from tracksusp.controller import ActuatorSpec
 from tracksusp.errors import DesignError
 from tracksusp.linear.model import linear_model
 from tracksusp.linear.modes import modes
+from tracksusp.loadcase import LoadCase, apply_load_case, parse_load_cases
 from tracksusp.road import RoadCase, parse_roads_section
 from tracksusp.running_gear import ArmMasses, arm_vehicle
 from tracksusp.study.settings import parse_study_section
@@ -63,6 +64,7 @@ _TOP_KEYS = {
     "active",
     "controllers",
     "study",
+    "load_cases",
 }
 _VEHICLE_KEYS = {
     "sprung_mass",
@@ -95,6 +97,7 @@ _SECTION_PARSERS = {
     "active": parse_active_section,
     "controllers": parse_controllers_section,
     "study": parse_study_section,
+    "load_cases": parse_load_cases,
 }
 
 
@@ -120,6 +123,9 @@ class Design:
         ``[study]`` settings (:func:`tracksusp.study.settings.parse_study_section`).
     sources, assumptions : dict of str to str
         Where each number comes from; what is assumed and why.
+    load_cases : tuple of LoadCase
+        ``[[load_cases]]`` (:func:`tracksusp.loadcase.parse_load_cases`), in file order; empty
+        when absent. The nominal (empty) case is not listed.
     running_gear : tuple or None
         What :func:`tracksusp.running_gear.arm_vehicle` derived from ``[vehicle.arm]``
         (one :class:`~tracksusp.running_gear.DerivedStation` per station), else None.
@@ -140,6 +146,7 @@ class Design:
     sources: dict[str, str] = field(default_factory=dict)
     assumptions: dict[str, str] = field(default_factory=dict)
     running_gear: tuple | None = None
+    load_cases: tuple[LoadCase, ...] = ()
     source: str = field(default="", compare=False)
     document: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
     folder: str = field(default="", compare=False, repr=False)
@@ -685,6 +692,18 @@ def check_vehicle_physics(vehicle: Vehicle) -> None:
             )
 
 
+def _check_load_cases(vehicle: Vehicle, cases) -> None:
+    """Refuse a load case under which the vehicle cannot stand (:func:`check_vehicle_physics`
+    of the loaded vehicle), naming the case."""
+    for i, case in enumerate(cases, start=1):
+        try:
+            check_vehicle_physics(apply_load_case(vehicle, case))
+        except DesignError as exc:
+            raise DesignError(
+                f"load_cases[{i}]", case.name, f"a payload the vehicle carries ({exc})"
+            ) from None
+
+
 def _from_document(doc: dict, base_dir: Path, source: str) -> Design:
     _no_unknown(doc, _TOP_KEYS, "")
     meta = _table(doc, "design", "", required=False) or {}
@@ -713,6 +732,7 @@ def _from_document(doc: dict, base_dir: Path, source: str) -> Design:
         for key, parser in _SECTION_PARSERS.items()
         if key in doc
     }
+    _check_load_cases(vehicle, sections.get("load_cases", ()))
     return Design(
         vehicle=vehicle,
         description=description,
@@ -723,6 +743,7 @@ def _from_document(doc: dict, base_dir: Path, source: str) -> Design:
         sources=texts["sources"],
         assumptions=texts["assumptions"],
         running_gear=None if running_gear is None else tuple(running_gear),
+        load_cases=sections.get("load_cases", ()),
         source=source,
         document=doc,
         folder=str(base_dir),
