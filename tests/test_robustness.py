@@ -10,6 +10,7 @@ the noise level by its sample standard deviation.
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 
 import numpy as np
@@ -29,20 +30,25 @@ from tracksusp.active.faults import (
     sensor_error,
 )
 from tracksusp.active.preview import road_preview
+from tracksusp.cli import main
 from tracksusp.design import load_design, loads_design
 from tracksusp.errors import DesignError
 from tracksusp.linear import linear_model
 from tracksusp.loadcase import LoadCase, apply_load_case, loaded_cg
+from tracksusp.report.blocks import ReportContext, Table
+from tracksusp.report.sections import SECTIONS
+from tracksusp.report.sections import robustness as section
 from tracksusp.road import Flat, Iso8608Road, RoadCase
 from tracksusp.sim import closed_loop
 from tracksusp.study.robustness import (
+    QUICK_GRID,
     RobustnessGrid,
     grid_size,
     linear_checks,
     robustness_table,
     worst_case,
 )
-from tracksusp.vehicle import GRAVITY, CrewPoint
+from tracksusp.vehicle import GRAVITY
 
 G = GRAVITY
 
@@ -409,3 +415,39 @@ def test_grid_errors(design):
     with pytest.raises(DesignError, match="roads"):
         grid_size(design, RobustnessGrid(roads=("nosuch",)))
     assert grid_size(design, RobustnessGrid(roads=(RoadCase("r", Flat(), (5.0,)),))) > 0
+
+
+def test_report_section_shows_the_api_worst_case(design, monkeypatch):
+    tiny = RobustnessGrid(
+        load_cases=(),
+        speeds=(8.0,),
+        bandwidths_hz=(),
+        sensor_noise=(),
+        sensor_bias=(),
+        preview_height_noise=(),
+        preview_distance_error=(),
+        failures=(ActuatorFailure(1, "zero"),),
+        duration=1.0,
+    )
+    monkeypatch.setattr(section, "QUICK_GRID", tiny)
+    ctx = ReportContext(design)
+    s = SECTIONS["robustness"](ctx)
+    worst = worst_case(robustness_table(design, tiny))
+    shown = ctx.metrics["robustness"]["worst_pitch_acc_ratio"]
+    assert shown == dict(zip(worst["controller"], worst["worst"], strict=True))
+    assert set(shown) == set(design.controllers) | {"passive"}
+    (table,) = [b for b in s.blocks if isinstance(b, Table)]
+    assert list(table.frame["controller"]) == list(worst["controller"])
+
+
+def test_cli(design, capsys, tmp_path):
+    assert main(["robustness", "m113_active", "--load-cases", "nosuch"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1].startswith("tracksusp robustness: error: load_cases") and len(err) == 1
+    out = tmp_path / "r.csv"
+    args = ["robustness", "m113_active", "--quick", "--controllers", "passive", "--json"]
+    assert main(args + ["--csv", str(out), "--workers", "1"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    n = grid_size(design, QUICK_GRID, ["passive"])
+    assert set(doc) == {"design", "rows", "worst_case"} and len(doc["rows"]) == n
+    assert len(pd.read_csv(out)) == n

@@ -26,6 +26,7 @@ COMMANDS = [
     "ride_speed",
     "nrmm",
     "compare",
+    "robustness",
     "report",
 ]
 

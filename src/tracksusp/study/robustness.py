@@ -663,7 +663,8 @@ def worst_case(table: pd.DataFrame, metric: str = "pitch_acc_ratio") -> pd.DataF
     pandas.DataFrame
         One row per controller (table order): ``controller``, ``nominal`` (the nominal
         reference's value of the ratio's metric, averaged over roads and speeds),
-        ``worst`` (the largest ``metric``), the axes of that run, ``runs``, ``failed_runs``
+        ``worst`` (the largest ``metric``), ``worst_value`` (the ratio's metric in that run,
+        e.g. the pitch acceleration in rad/s²), the axes of that run, ``runs``, ``failed_runs``
         (status not ok), ``unstable_loops`` (``cl_stable`` false).
     """
     if metric not in table.columns:
@@ -678,10 +679,12 @@ def worst_case(table: pd.DataFrame, metric: str = "pitch_acc_ratio") -> pd.DataF
         if vals.notna().any():
             w = ok.loc[vals.idxmax()]
             row["worst"] = float(w[metric])
+            row["worst_value"] = float(w[base_metric])
             for a in AXES[1:]:
                 row[a] = w[a]
         else:
             row["worst"] = math.nan
+            row["worst_value"] = math.nan
             for a in AXES[1:]:
                 row[a] = None
         row["runs"] = len(g)

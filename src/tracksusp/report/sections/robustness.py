@@ -1,0 +1,113 @@
+"""Section of the report: each controller's worst case over load cases and imperfect sensors,
+preview and actuators (:mod:`tracksusp.study.robustness`, on its quick grid)."""
+
+from __future__ import annotations
+
+import math
+
+import pandas as pd
+
+from tracksusp.plots.robustness import plot_axis_effects, plot_worst_case
+from tracksusp.report.blocks import ReportContext, Section
+from tracksusp.study.robustness import QUICK_GRID, axis_effects, robustness_table, worst_case
+
+__all__ = ["robustness_section"]
+
+
+def _fmt(x, spec: str = ".3g") -> str:
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "–"
+    return format(x, spec)
+
+
+def _setting(r) -> str:
+    parts = []
+    if r["load_case"] not in (None, "nominal"):
+        parts.append(str(r["load_case"]))
+    if r["failure"] not in (None, "none"):
+        parts.append(f"failed actuator {r['failure']}")
+    if isinstance(r["sensor_noise"], float) and r["sensor_noise"]:
+        parts.append(f"sensor noise ×{r['sensor_noise']:g}")
+    if isinstance(r["sensor_bias"], float) and r["sensor_bias"]:
+        parts.append(f"sensor bias ×{r['sensor_bias']:g}")
+    if isinstance(r["preview_distance_error"], float) and r["preview_distance_error"]:
+        parts.append(f"preview distance {r['preview_distance_error']:+g} m")
+    if isinstance(r["preview_height_noise"], float) and r["preview_height_noise"]:
+        parts.append(f"preview noise {r['preview_height_noise']:g} m")
+    if isinstance(r["bandwidth_hz"], float) and not math.isnan(r["bandwidth_hz"]):
+        parts.append(f"actuator {r['bandwidth_hz']:g} Hz")
+    return ", ".join(parts) or "nominal"
+
+
+def robustness_section(ctx: ReportContext) -> Section:
+    """Worst case of every controller of the design over the quick robustness grid."""
+    s = Section("Robustness: load cases, sensors, preview and actuator failure")
+    design = ctx.design
+    loads = ", ".join(
+        f"**{c.name}** (+{c.mass:g} kg{': ' + c.description if c.description else ''})"
+        for c in design.load_cases
+    )
+    g = QUICK_GRID
+    s.text(
+        "The controllers are designed once, for the empty vehicle with ideal sensors, and then "
+        "driven unchanged on the nonlinear plant over every combination of: the load cases "
+        + (f"nominal and {loads}" if loads else "nominal (the design has no [[load_cases]])")
+        + f"; sensor noise × {', '.join(f'{v:g}' for v in g.sensor_noise)} of the reference "
+        "levels (tracksusp.active.faults.REFERENCE_NOISE: 0.002 rad/s gyro, 0.05 m/s² "
+        "accelerometer, 0.5 mm deflection, 20 N force...); a look-ahead sensor reading the "
+        f"road {', '.join(f'{v:g}' for v in g.preview_distance_error)} m further ahead than it "
+        "says; and the actuators of station 1 failed (no force). Each run is compared with the "
+        "same controller's nominal run on the same road and speed (ratio 1 = unchanged). "
+        "`tracksusp robustness DESIGN` runs the full grid (bandwidth, bias, preview noise, "
+        "stuck actuators, more speeds) and writes it as a table."
+    )
+    ctx.progress("  robustness: controllers x load cases x sensor/preview errors x failure")
+    table = robustness_table(design, QUICK_GRID, executor=None)
+    worst = worst_case(table, "pitch_acc_ratio")
+    worst_ap = worst_case(table, "absorbed_power_ratio").set_index("controller")
+    ctx.metrics["robustness"] = {
+        "rows": len(table),
+        "worst_pitch_acc_ratio": {r.controller: r.worst for r in worst.itertuples()},
+        "worst_absorbed_power_ratio": worst_ap["worst"].to_dict(),
+        "failed_runs": int((table["status"] != "ok").sum()),
+        "unstable_loops": int((table["cl_stable"] == False).sum()),  # noqa: E712
+    }
+    road = table["road"].iloc[0]
+    speed = table["speed_kmh"].iloc[0]
+    shown = pd.DataFrame(
+        {
+            "controller": worst["controller"],
+            "nominal pitch acc. (rad/s²)": worst["nominal"].map(_fmt),
+            "worst / nominal": worst["worst"].map(lambda x: _fmt(x, ".2f")),
+            "worst pitch acc. (rad/s²)": worst["worst_value"].map(_fmt),
+            "worst case": [_setting(r) for _, r in worst.iterrows()],
+            "worst absorbed power / nominal": [
+                _fmt(worst_ap.loc[c, "worst"], ".2f") for c in worst["controller"]
+            ],
+            "runs": worst["runs"],
+            "failed runs": worst["failed_runs"],
+            "unstable linear loops": worst["unstable_loops"],
+        }
+    )
+    s.table(
+        "robustness_worst_case",
+        shown,
+        f"Worst case of each controller ({road}, {speed:.0f} km/h, {len(table)} runs): the "
+        "largest pitch-acceleration r.m.s. against its own nominal run (a large ratio of a small "
+        "nominal can still be a good ride: compare the worst value with the passive vehicle's). "
+        "Linear loops: the "
+        "state-feedback loop Φ − ΓK on the loaded linear model (LQR, MPC).",
+    )
+    s.figure(
+        "robustness_worst_case",
+        plot_worst_case(worst),
+        "Worst pitch-acceleration ratio to nominal per controller, with the setting of that run",
+    )
+    effects = axis_effects(table, "pitch_acc_ratio")
+    if len(effects):
+        s.figure(
+            "robustness_axes",
+            plot_axis_effects(effects),
+            "Worst pitch-acceleration ratio at each level of each axis (over the other axes)",
+        )
+    return s
