@@ -43,6 +43,7 @@ from tracksusp.sim import closed_loop
 from tracksusp.study.robustness import (
     QUICK_GRID,
     RobustnessGrid,
+    feedback_loop,
     grid_size,
     linear_checks,
     robustness_table,
@@ -451,3 +452,22 @@ def test_cli(design, capsys, tmp_path):
     n = grid_size(design, QUICK_GRID, ["passive"])
     assert set(doc) == {"design", "rows", "worst_case"} and len(doc["rows"]) == n
     assert len(pd.read_csv(out)) == n
+
+
+@pytest.mark.parametrize("failure", [None, ActuatorFailure(4, "zero")])
+def test_feedback_loop_is_the_simulated_linear_loop(vehicle, failure):
+    """On a flat road the sampled linear plant under the LQR moves exactly by the loop matrix
+    of the linear checks: X_{k+1} = A X_k, with a 3 Hz plant actuator against the 10 Hz design
+    and the loaded vehicle (the design on the empty one)."""
+    c = LQR(vehicle, ACT, dt=0.02, preview="none", wheels="rigid")
+    loaded = apply_load_case(vehicle, LoadCase("p", 1210.0, (-0.9, 0.0, 0.3)))
+    wrapped = Perturbed(c, loaded, bandwidth_hz=3.0, failure=failure)
+    A, states = feedback_loop(wrapped, loaded, failure)
+    traj = tracksusp.simulate(
+        loaded, Flat(), 8.0, 1.0, model="linear", controller=wrapped, wheels="rigid",
+        dt=2e-3, phi0=0.02, z0=-0.01,
+    )  # fmt: skip
+    names = [s.replace("f[", "u[") for s in states]
+    X = np.stack([traj[n] for n in names])[:, ::10]  # at the controller samples
+    np.testing.assert_allclose(X[:, 1:], A @ X[:, :-1], rtol=0, atol=1e-9 * np.abs(X).max())
+    assert np.abs(X[:, -1]).max() > 1e-6  # still moving: the test is not of zeros

@@ -76,6 +76,7 @@ __all__ = [
     "QUICK_GRID",
     "robustness_table",
     "linear_checks",
+    "feedback_loop",
     "worst_case",
     "axis_effects",
     "grid_size",
@@ -467,12 +468,32 @@ def linear_checks(controller: Controller, vehicle, failure: ActuatorFailure | No
         ``cl_stable`` (bool or None) and ``cl_spectral_radius`` (largest |pole| of the sampled
         loop, < 1 when stable; NaN when not computed).
     """
+    loop = feedback_loop(controller, vehicle, failure)
+    if loop is None:
+        return {"cl_stable": None, "cl_spectral_radius": math.nan}
+    rho = float(np.max(np.abs(np.linalg.eigvals(loop[0]))))
+    return {"cl_stable": bool(rho < 1.0), "cl_spectral_radius": rho}
+
+
+def feedback_loop(
+    controller: Controller, vehicle, failure: ActuatorFailure | None = None
+) -> tuple[np.ndarray, tuple[str, ...]] | None:
+    """The sampled state-feedback loop of :func:`linear_checks`: ``X_{k+1} = A X_k``.
+
+    Returns
+    -------
+    (A, states) or None
+        ``A = Φ − Γ K`` (shape (n, n)) on the design model of ``vehicle`` with the plant's
+        actuator (the controller's gain placed on the plant's states by name; a lag state
+        the controller does not know gets no feedback) and the failed actuator's column of Γ
+        removed; ``states`` the names of X. None for a controller without a feedback gain.
+    """
     inner = controller.inner if isinstance(controller, Perturbed) else controller
     K = getattr(inner, "K", None)
     model = getattr(inner, "model", None)
     act = controller.actuator
     if K is None or not isinstance(model, DesignModel) or act is None:
-        return {"cl_stable": None, "cl_spectral_radius": math.nan}
+        return None
     plant = design_model(vehicle, act, inner.dt, inner.dofs, inner.wheels)
     Kp = np.zeros((plant.n_u, plant.n_x))
     for j, s in enumerate(model.states):
@@ -484,9 +505,7 @@ def linear_checks(controller: Controller, vehicle, failure: ActuatorFailure | No
         for j, c in enumerate(plant.actuated):
             if station[c] + 1 == failure.station:
                 G[:, j] = 0.0  # a failed actuator: its command does not reach the hull
-    A = plant.Phi - G @ Kp
-    rho = float(np.max(np.abs(np.linalg.eigvals(A))))
-    return {"cl_stable": bool(rho < 1.0), "cl_spectral_radius": rho}
+    return plant.Phi - G @ Kp, tuple(plant.states)
 
 
 # ---------------------------------------------------------------------------------------------

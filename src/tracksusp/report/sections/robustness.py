@@ -4,6 +4,7 @@ preview and actuators (:mod:`tracksusp.study.robustness`, on its quick grid)."""
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import pandas as pd
 
@@ -47,14 +48,20 @@ def robustness_section(ctx: ReportContext) -> Section:
         f"**{c.name}** (+{c.mass:g} kg{': ' + c.description if c.description else ''})"
         for c in design.load_cases
     )
-    g = QUICK_GRID
+    # the report's grid; a quick report drops the sensor-noise axis and drives 4 s
+    g = QUICK_GRID if not ctx.quick else replace(QUICK_GRID, sensor_noise=(0.0,), duration=4.0)
     s.text(
         "The controllers are designed once, for the empty vehicle with ideal sensors, and then "
         "driven unchanged on the nonlinear plant over every combination of: the load cases "
         + (f"nominal and {loads}" if loads else "nominal (the design has no [[load_cases]])")
-        + f"; sensor noise × {', '.join(f'{v:g}' for v in g.sensor_noise)} of the reference "
-        "levels (tracksusp.active.faults.REFERENCE_NOISE: 0.002 rad/s gyro, 0.05 m/s² "
-        "accelerometer, 0.5 mm deflection, 20 N force...); a look-ahead sensor reading the "
+        + (
+            f"; sensor noise × {', '.join(f'{v:g}' for v in g.sensor_noise)} of the reference "
+            "levels (tracksusp.active.faults.REFERENCE_NOISE: 0.002 rad/s gyro, 0.05 m/s² "
+            "accelerometer, 0.5 mm deflection, 20 N force...)"
+            if len(g.sensor_noise) > 1
+            else ""
+        )
+        + "; a look-ahead sensor reading the "
         f"road {', '.join(f'{v:g}' for v in g.preview_distance_error)} m further ahead than it "
         "says; and the actuators of station 1 failed (no force). Each run is compared with the "
         "same controller's nominal run on the same road and speed (ratio 1 = unchanged). "
@@ -62,7 +69,7 @@ def robustness_section(ctx: ReportContext) -> Section:
         "stuck actuators, more speeds) and writes it as a table."
     )
     ctx.progress("  robustness: controllers x load cases x sensor/preview errors x failure")
-    table = robustness_table(design, QUICK_GRID, executor=None)
+    table = robustness_table(design, g, executor="serial")
     worst = worst_case(table, "pitch_acc_ratio")
     worst_ap = worst_case(table, "absorbed_power_ratio").set_index("controller")
     ctx.metrics["robustness"] = {
