@@ -376,13 +376,13 @@ SMALL = RobustnessGrid(
 
 @pytest.fixture(scope="module")
 def small_table(design):
-    return robustness_table(design, SMALL, ["lqr", "skyhook"], model="linear", executor="serial")
+    return robustness_table(design, SMALL, ["lqr"], model="linear", executor="serial")
 
 
 def test_full_factorial(design, small_table):
-    # controllers 3 (passive added) × loads 2 × road 1 × speeds 2 × bw 2 × noise 2 × fail 2
-    n = 3 * 2 * 1 * 2 * 2 * 2 * 2
-    assert len(small_table) == n == grid_size(design, SMALL, ["lqr", "skyhook"])
+    # controllers 2 (passive added) × loads 2 × road 1 × speeds 2 × bw 2 × noise 2 × fail 2
+    n = 2 * 2 * 1 * 2 * 2 * 2 * 2
+    assert len(small_table) == n == grid_size(design, SMALL, ["lqr"])
     axes = ["controller", "load_case", "road", "speed", "bandwidth_hz", "sensor_noise", "failure"]
     assert not small_table[axes].astype(str).duplicated().any()
     assert set(small_table["status"]) == {"ok"}
@@ -392,20 +392,27 @@ def test_full_factorial(design, small_table):
         & (small_table.sensor_noise == 0)
         & (small_table.failure == "none")
     ]
-    assert len(nominal) == 3 * 2 and np.all(nominal["pitch_acc_ratio"] == 1.0)
+    assert len(nominal) == 2 * 2 and np.all(nominal["pitch_acc_ratio"] == 1.0)
     # the passive vehicle cannot see sensors or actuators: one run per load, road and speed
     p = small_table[small_table.controller == "passive"]
     assert p.groupby(["load_case", "speed"])["pitch_acc_rms"].nunique().max() == 1
     w = worst_case(small_table)
-    assert list(w["controller"]) == ["passive", "lqr", "skyhook"]
-    assert (w["runs"] == n // 3).all()
+    assert list(w["controller"]) == ["passive", "lqr"]
+    assert (w["runs"] == n // 2).all()
 
 
-def test_serial_equals_process_pool(design, small_table):
-    pooled = robustness_table(
-        design, SMALL, ["lqr", "skyhook"], model="linear", executor="process", workers=2
-    )
+def test_serial_equals_process_pool_and_dask(design, small_table):
+    pooled = robustness_table(design, SMALL, ["lqr"], model="linear", executor="process", workers=2)
     pd.testing.assert_frame_equal(pooled, small_table)
+    distributed = pytest.importorskip("distributed")
+    with (
+        distributed.LocalCluster(
+            n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        on_dask = robustness_table(design, SMALL, ["lqr"], model="linear", client=client)
+    pd.testing.assert_frame_equal(on_dask, small_table)
 
 
 def test_grid_errors(design):

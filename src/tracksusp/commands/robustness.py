@@ -115,7 +115,7 @@ def run(args) -> int:
         grid,
         controllers,
         model=args.model,
-        executor=None if args.workers != 1 else "serial",
+        executor="serial" if args.workers == 1 else "process",
         workers=args.workers,
         progress=_Progress(),
     )

@@ -48,6 +48,7 @@ from __future__ import annotations
 import itertools
 import math
 import os
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
@@ -353,15 +354,24 @@ class _Run:
     wheels: str
 
 
-#: Controllers built in this process, per study (token): each is designed once per worker.
-_BUILT: dict[str, dict[str, Controller]] = {}
+#: Controllers built in this thread, per study (token): each is designed once per worker.
+#: Thread-local: controllers keep state within a run, so two threads (a Dask worker with
+#: threads) must never share one.
+_LOCAL = threading.local()
+
+
+def _built() -> dict[str, dict[str, Controller]]:
+    if not hasattr(_LOCAL, "built"):
+        _LOCAL.built = {}
+    return _LOCAL.built
 
 
 def _controllers(token: str, design: Design, names) -> dict[str, Controller]:
-    if token not in _BUILT:
-        _BUILT.clear()  # one study at a time per process
-        _BUILT[token] = controllers_for(design, names)
-    return _BUILT[token]
+    built = _built()
+    if token not in built:
+        built.clear()  # one study at a time per thread
+        built[token] = controllers_for(design, names)
+    return built[token]
 
 
 def _perturbed(run: _Run, base: Controller, vehicle) -> Perturbed:
@@ -519,7 +529,7 @@ def robustness_table(
     model: str = "nonlinear",
     wheels: str | None = None,
     dt: float = 2.0e-3,
-    executor: str | None = "serial",
+    executor: str | None = None,
     workers: int | None = None,
     client=None,
     progress: Callable[[int, int], None] | None = None,
@@ -540,8 +550,11 @@ def robustness_table(
         Plant wheels; default unsprung when the design has wheel masses.
     dt : float
         Output step (s).
-    executor, workers, client
-        As :func:`tracksusp.study.executors.run_map` (``None`` picks the process pool).
+    executor : {"serial", "process", "dask"}, optional
+        As :func:`tracksusp.study.executors.run_map`; default Dask when a ``client`` is
+        given, the process pool when ``workers`` is, else serial.
+    workers, client
+        As :func:`tracksusp.study.executors.run_map`.
     progress : callable, optional
         ``progress(done, total)`` after each simulation.
 
@@ -552,13 +565,15 @@ def robustness_table(
     """
     design = as_design(design)
     grid = grid or RobustnessGrid()
+    if executor is None and client is None and workers is None:
+        executor = "serial"
     wheels = wheels or default_wheels(design.vehicle)
     ax = _axes(design, grid, wheels)
     names = _controller_names(design, controllers)
     ctrls = controllers_for(design, names)
     token = f"{os.getpid()}-{id(grid)}-{id(design)}"
-    _BUILT.clear()
-    _BUILT[token] = ctrls
+    _built().clear()
+    _built()[token] = ctrls
     span = float(np.max(design.vehicle.x) - np.min(design.vehicle.x))
     runs: list[_Run] = []
     for cname in names:
@@ -611,7 +626,7 @@ def robustness_table(
             if progress is not None:
                 progress(done, len(todo))
     finally:
-        _BUILT.clear()
+        _built().clear()
     checks: dict[tuple, dict] = {}
     rows = []
     for r, k in zip(runs, keys, strict=True):
