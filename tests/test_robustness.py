@@ -43,6 +43,7 @@ from tracksusp.sim import closed_loop
 from tracksusp.study.robustness import (
     QUICK_GRID,
     RobustnessGrid,
+    axis_effects,
     feedback_loop,
     grid_size,
     linear_checks,
@@ -386,6 +387,9 @@ def test_full_factorial(design, small_table):
     axes = ["controller", "load_case", "road", "speed", "bandwidth_hz", "sensor_noise", "failure"]
     assert not small_table[axes].astype(str).duplicated().any()
     assert set(small_table["status"]) == {"ok"}
+    # the troops' rear seat is assessed too: its absorbed power is part of the crew maximum
+    troops = small_table[small_table.load_case == "troops"]
+    assert (troops["absorbed_power_max"] >= troops["absorbed_power"]).all()
     nominal = small_table[
         (small_table.load_case == "nominal")
         & small_table.bandwidth_hz.isna()
@@ -396,6 +400,10 @@ def test_full_factorial(design, small_table):
     # the passive vehicle cannot see sensors or actuators: one run per load, road and speed
     p = small_table[small_table.controller == "passive"]
     assert p.groupby(["load_case", "speed"])["pitch_acc_rms"].nunique().max() == 1
+    eff = axis_effects(small_table)
+    assert set(eff["axis"]) == {"load_case", "bandwidth_hz", "sensor_noise", "failure"}
+    at_nominal = eff[eff["level"].isin(["nominal", "nan", "0.0", "none"])]
+    assert np.all(at_nominal["alone"] == 1.0)  # every other axis nominal: the reference itself
     w = worst_case(small_table)
     assert list(w["controller"]) == ["passive", "lqr"]
     assert (w["runs"] == n // 2).all()
@@ -455,7 +463,7 @@ def test_cli(design, capsys, tmp_path):
     out = tmp_path / "r.csv"
     args = ["robustness", "m113_active", "--quick", "--controllers", "passive", "--json"]
     assert main(args + ["--csv", str(out), "--workers", "1"]) == 0
-    doc = json.loads(capsys.readouterr().out)
+    doc = json.loads(capsys.readouterr().out, parse_constant=pytest.fail)  # no NaN in JSON
     n = grid_size(design, QUICK_GRID, ["passive"])
     assert set(doc) == {"design", "rows", "worst_case"} and len(doc["rows"]) == n
     assert len(pd.read_csv(out)) == n

@@ -31,13 +31,14 @@ _MARKERS = "osD^v<>px*"
 
 
 def plot_axis_effects(effects, ylabel: str = "pitch acc. r.m.s. / nominal") -> Figure:
-    """The worst ratio to nominal at each level of each axis, one line per controller.
+    """The ratio to nominal at each level of each axis, one colour per controller: the level
+    alone (every other axis nominal; solid) and its worst over the other axes (dotted).
 
     Parameters
     ----------
     effects : pandas.DataFrame
         :func:`~tracksusp.study.robustness.axis_effects` (columns ``axis``, ``level``,
-        ``controller``, ``worst``).
+        ``controller``, ``alone``, ``worst``).
     ylabel : str
 
     Returns
@@ -59,14 +60,12 @@ def plot_axis_effects(effects, ylabel: str = "pitch acc. r.m.s. / nominal") -> F
         for k, c in enumerate(controllers):
             g = sub[sub["controller"] == c]
             style = {"color": _style(c).get("color")} if _style(c).get("color") else {}
-            ax.plot(
-                [pos[lv] for lv in g["level"]],
-                g["worst"],
-                marker=_MARKERS[k % len(_MARKERS)],
-                lw=1.0,
-                label=c,
-                **style,
+            xs = [pos[lv] for lv in g["level"]]
+            (line,) = ax.plot(
+                xs, g["alone"], marker=_MARKERS[k % len(_MARKERS)], lw=1.2, label=c, **style
             )
+            ax.plot(xs, g["worst"], ls=":", lw=1.0, color=line.get_color(),
+                    marker=_MARKERS[k % len(_MARKERS)], mfc="none", alpha=0.7)  # fmt: skip
         ax.set_xticks(range(len(levels)), levels, fontsize="small")
         ax.set_xlim(-0.3, len(levels) - 0.7)
         ax.axhline(1.0, color="0.5", lw=0.8, ls=":")
@@ -78,6 +77,10 @@ def plot_axis_effects(effects, ylabel: str = "pitch acc. r.m.s. / nominal") -> F
     handles, labels = panels[0].get_legend_handles_labels()
     if handles:
         fig.legend(handles, labels, loc="outside lower center", ncol=min(6, len(labels)))
+        fig.suptitle(
+            "solid: this level alone (other axes nominal); dotted: worst over the other axes",
+            fontsize="small",
+        )
     return fig
 
 

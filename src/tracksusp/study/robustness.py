@@ -10,7 +10,7 @@ axis                        values
 ``load_case``               ``"nominal"`` and the design's ``[[load_cases]]``
                             (:func:`tracksusp.loadcase.apply_load_case`: the plant carries it)
 ``road`` × ``speed``        road cases (default the design's rough random road) at speeds
-``bandwidth_hz``            the plant's actuator bandwidth (NaN: as designed)
+``bandwidth_hz``            the plant's actuator bandwidth (Hz; NaN: as designed)
 ``sensor_noise``            level × :data:`tracksusp.active.faults.REFERENCE_NOISE`
 ``sensor_bias``             level × :data:`tracksusp.active.faults.REFERENCE_BIAS`
 ``preview_height_noise``    white noise on the previewed road heights (m)
@@ -27,6 +27,7 @@ controller on the same road at the same speed, empty, with ideal sensors and act
 
 Table (:func:`robustness_table`, one row per run, columns :data:`COLUMNS`): the axes; the
 metrics ``pitch_acc_rms`` (rad/s²), ``driver_acc_rms`` (m/s²), ``absorbed_power`` (W, driver),
+``absorbed_power_max`` (W, the largest over the crew points, a load case's seats included),
 ``force_rms`` (N, per actuator), ``travel_max`` (largest deflection over the travel to its stop,
 1 = on the stop), ``saturated_fraction``, ``liftoff_fraction``; ``status`` (``"ok"``, or
 ``"diverged"`` / ``"attitude"`` when the run failed numerically or the hull pitched beyond 45°:
@@ -106,6 +107,7 @@ METRICS = (
     "pitch_acc_rms",
     "driver_acc_rms",
     "absorbed_power",
+    "absorbed_power_max",
     "force_rms",
     "travel_max",
     "saturated_fraction",
@@ -419,6 +421,14 @@ def _run_one(run: _Run) -> dict:
             "pitch_acc_rms": met.get("pitch_acc_rms", math.nan),
             "driver_acc_rms": met.get("acc_driver_rms", math.nan),
             "absorbed_power": met.get("absorbed_power_driver", math.nan),
+            "absorbed_power_max": max(
+                (
+                    met[f"absorbed_power_{c.name}"]
+                    for c in vehicle.crew
+                    if f"absorbed_power_{c.name}" in met
+                ),
+                default=math.nan,
+            ),
             "force_rms": met.get("actuator_force_rms", 0.0),
             "travel_max": met.get("stroke_use", math.nan),
             "saturated_fraction": sat,
@@ -728,31 +738,60 @@ def worst_case(table: pd.DataFrame, metric: str = "pitch_acc_ratio") -> pd.DataF
     return pd.DataFrame(rows)
 
 
+#: The nominal value of each perturbation axis as it appears in the table.
+_NOMINAL = {
+    "load_case": "nominal",
+    "bandwidth_hz": math.nan,
+    "sensor_noise": 0.0,
+    "sensor_bias": 0.0,
+    "preview_height_noise": 0.0,
+    "preview_distance_error": 0.0,
+    "failure": "none",
+}
+
+
+def _at_nominal(df: pd.DataFrame, axis: str) -> pd.Series:
+    if axis == "bandwidth_hz":
+        return df[axis].isna()
+    return df[axis] == _NOMINAL[axis]
+
+
 def axis_effects(table: pd.DataFrame, metric: str = "pitch_acc_ratio") -> pd.DataFrame:
-    """The worst ``metric`` at each level of each perturbation axis (over all other axes).
+    """The effect of each level of each perturbation axis: alone, and at its worst.
 
     Returns
     -------
     pandas.DataFrame
-        Columns ``axis``, ``level`` (as text), ``controller``, ``worst``, ``median``; axes with
-        one level are left out.
+        Columns ``axis``, ``level`` (as text), ``controller``, ``alone`` (the largest
+        ``metric`` over roads and speeds with every other axis at its nominal value: the effect
+        of this level by itself), ``worst`` and ``median`` (over all other axes); axes with one
+        level are left out.
     """
+    axes = ("load_case",) + PERTURBATIONS
     rows = []
-    for axis in ("load_case",) + PERTURBATIONS:
+    ok = table[table["status"] == "ok"]
+    for axis in axes:
         levels = table[axis].astype(str)
         if levels.nunique() < 2:
             continue
+        others = np.ones(len(ok), dtype=bool)
+        for a in axes:
+            if a != axis:
+                others &= _at_nominal(ok, a).to_numpy()
         for (lvl, cname), g in table.assign(_lvl=levels).groupby(
             ["_lvl", "controller"], sort=False
         ):
             vals = g.loc[g["status"] == "ok", metric].astype(float)
+            sel = ok[others & (ok[axis].astype(str) == lvl).to_numpy()]
+            alone = sel.loc[sel["controller"] == cname, metric].astype(float)
             rows.append(
                 {
                     "axis": axis,
                     "level": lvl,
                     "controller": cname,
+                    "alone": float(alone.max()) if len(alone) else math.nan,
                     "worst": float(vals.max()) if len(vals) else math.nan,
                     "median": float(vals.median()) if len(vals) else math.nan,
                 }
             )
-    return pd.DataFrame(rows, columns=["axis", "level", "controller", "worst", "median"])
+    return pd.DataFrame(rows, columns=["axis", "level", "controller", "alone", "worst", "median"])

@@ -115,6 +115,7 @@ def robustness_section(ctx: ReportContext) -> Section:
         s.figure(
             "robustness_axes",
             plot_axis_effects(effects),
-            "Worst pitch-acceleration ratio at each level of each axis (over the other axes)",
+            "Pitch-acceleration ratio to nominal at each level of each axis: the level alone "
+            "(every other axis nominal, solid) and at its worst over the other axes (dotted)",
         )
     return s
