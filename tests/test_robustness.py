@@ -402,7 +402,7 @@ def test_full_factorial(design, small_table):
     assert p.groupby(["load_case", "speed"])["pitch_acc_rms"].nunique().max() == 1
     eff = axis_effects(small_table)
     assert set(eff["axis"]) == {"load_case", "bandwidth_hz", "sensor_noise", "failure"}
-    at_nominal = eff[eff["level"].isin(["nominal", "nan", "0.0", "none"])]
+    at_nominal = eff[eff["level"].isin(["nominal", "as designed", "0", "none"])]
     assert np.all(at_nominal["alone"] == 1.0)  # every other axis nominal: the reference itself
     w = worst_case(small_table)
     assert list(w["controller"]) == ["passive", "lqr"]

@@ -78,6 +78,7 @@ __all__ = [
     "QUICK_GRID",
     "robustness_table",
     "linear_checks",
+    "level_text",
     "feedback_loop",
     "worst_case",
     "axis_effects",
@@ -750,6 +751,13 @@ _NOMINAL = {
 }
 
 
+def level_text(value) -> str:
+    """An axis level as text: ``"as designed"`` for the NaN bandwidth, numbers with ``%g``."""
+    if isinstance(value, float | np.floating):
+        return "as designed" if math.isnan(value) else f"{float(value):g}"
+    return str(value)
+
+
 def _at_nominal(df: pd.DataFrame, axis: str) -> pd.Series:
     if axis == "bandwidth_hz":
         return df[axis].isna()
@@ -771,7 +779,7 @@ def axis_effects(table: pd.DataFrame, metric: str = "pitch_acc_ratio") -> pd.Dat
     rows = []
     ok = table[table["status"] == "ok"]
     for axis in axes:
-        levels = table[axis].astype(str)
+        levels = table[axis].map(level_text)
         if levels.nunique() < 2:
             continue
         others = np.ones(len(ok), dtype=bool)
@@ -782,7 +790,7 @@ def axis_effects(table: pd.DataFrame, metric: str = "pitch_acc_ratio") -> pd.Dat
             ["_lvl", "controller"], sort=False
         ):
             vals = g.loc[g["status"] == "ok", metric].astype(float)
-            sel = ok[others & (ok[axis].astype(str) == lvl).to_numpy()]
+            sel = ok[others & (ok[axis].map(level_text) == lvl).to_numpy()]
             alone = sel.loc[sel["controller"] == cname, metric].astype(float)
             rows.append(
                 {
