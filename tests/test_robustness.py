@@ -50,7 +50,7 @@ from tracksusp.study.robustness import (
     robustness_table,
     worst_case,
 )
-from tracksusp.vehicle import GRAVITY
+from tracksusp.vehicle import GRAVITY, CrewPoint
 
 G = GRAVITY
 
@@ -486,3 +486,22 @@ def test_feedback_loop_is_the_simulated_linear_loop(vehicle, failure):
     X = np.stack([traj[n] for n in names])[:, ::10]  # at the controller samples
     np.testing.assert_allclose(X[:, 1:], A @ X[:, :-1], rtol=0, atol=1e-9 * np.abs(X).max())
     assert np.abs(X[:, -1]).max() > 1e-6  # still moving: the test is not of zeros
+
+
+def test_bias_by_unit_reaches_only_those_states(vehicle, lqr, road):
+    loop = closed_loop(vehicle, road, 8.0, 1.0, "linear", controller=lqr, dt=2e-3)
+    m = loop.measurement
+    w = Perturbed(lqr, vehicle, sensor=SensorError(bias={"x": {"rad": 0.01}, "defl": 2e-3}))
+    p = w.perturb(m)
+    states = linear_model(vehicle, lqr.dofs, lqr.wheels, ACT.stations).system.state_labels
+    expect = np.array([0.01 if s == "phi" else 0.0 for s in states])
+    np.testing.assert_allclose(p.x - m.x, expect, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(p.defl - m.defl, 2e-3, rtol=0, atol=1e-15)
+    assert np.array_equal(p.defl_dot, m.defl_dot) and np.array_equal(p.hull_acc, m.hull_acc)
+
+
+def test_load_case_crew_point_replaces_by_name(vehicle):
+    seat = CrewPoint("driver", 1.0, 0.0, 0.5)
+    out = apply_load_case(vehicle, LoadCase("c", 100.0, (0.0, 0.0, 0.0), crew=(seat,)))
+    assert [c.name for c in out.crew] == [c.name for c in vehicle.crew]
+    assert (out.driver.x, out.driver.z) == (1.0, 0.5)  # CG unmoved: payload at the CG
