@@ -24,7 +24,6 @@ from tracksusp.study.robustness import (
     QUICK_GRID,
     RobustnessGrid,
     axis_effects,
-    grid_size,
     robustness_table,
     worst_case,
 )
@@ -108,8 +107,6 @@ def run(args) -> int:
     if args.workers is not None and args.workers < 1:
         raise DesignError("--workers", args.workers, "a positive number of worker processes")
     controllers = _names(args.controllers)
-    n = grid_size(design, grid, controllers)
-    sys.stderr.write(f"robustness: {n} rows\n")
     table = robustness_table(
         design,
         grid,

@@ -58,7 +58,7 @@ import pandas as pd
 
 from tracksusp.active.faults import ActuatorFailure, Perturbed, PreviewError, sensor_error
 from tracksusp.active.model import DesignModel, design_model
-from tracksusp.active.spec import controllers_for, default_controller_specs, default_wheels
+from tracksusp.active.spec import controllers_for, default_wheels
 from tracksusp.controller import Controller
 from tracksusp.design import Design, as_design
 from tracksusp.errors import AttitudeError, DesignError, NumericalError, check_positive
@@ -309,11 +309,12 @@ def _roads(design: Design, grid: RobustnessGrid, wheels: str) -> tuple[RoadCase,
 
 
 def grid_size(design, grid: RobustnessGrid | None = None, controllers=None) -> int:
-    """Rows of :func:`robustness_table` for ``design`` and ``grid`` (the full factorial)."""
+    """Rows of :func:`robustness_table` for ``design`` and ``grid`` (the full factorial; builds
+    the controllers to count them)."""
     design = as_design(design)
     grid = grid or RobustnessGrid()
     ax = _axes(design, grid, default_wheels(design.vehicle))
-    n_ctrl = len(_controller_names(design, controllers))
+    n_ctrl = len(_studied(design, controllers))
     n = n_ctrl * sum(len(r.speeds) for r in ax["road"])
     for k, v in ax.items():
         if k != "road":
@@ -321,14 +322,17 @@ def grid_size(design, grid: RobustnessGrid | None = None, controllers=None) -> i
     return n
 
 
-def _controller_names(design: Design, controllers) -> list[str]:
-    """The controllers studied: ``controllers`` or the design's (its ``[controllers]``, else
-    the defaults of :func:`~tracksusp.active.spec.default_controller_specs`), passive first."""
-    if controllers is not None:
-        names = [str(c) for c in controllers]
+def _studied(design: Design, controllers) -> dict[str, Controller]:
+    """The controllers studied, built, passive first: ``controllers`` (names) or every
+    controller :func:`~tracksusp.active.spec.controllers_for` gives the design (its
+    ``[controllers]``, else the defaults), so a new kind of controller needs no change here."""
+    if controllers is None:
+        built = controllers_for(design)
     else:
-        names = list(design.controllers) or list(default_controller_specs())
-    return ["passive"] + [n for n in dict.fromkeys(names) if n != "passive"]
+        names = [str(c) for c in controllers]
+        built = controllers_for(design, list(dict.fromkeys(["passive", *names])))
+    passive = built.pop("passive")
+    return {"passive": passive, **built}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -580,8 +584,8 @@ def robustness_table(
         executor = "serial"
     wheels = wheels or default_wheels(design.vehicle)
     ax = _axes(design, grid, wheels)
-    names = _controller_names(design, controllers)
-    ctrls = controllers_for(design, names)
+    ctrls = _studied(design, controllers)
+    names = list(ctrls)
     token = f"{os.getpid()}-{id(grid)}-{id(design)}"
     _built().clear()
     _built()[token] = ctrls
