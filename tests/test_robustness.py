@@ -505,3 +505,24 @@ def test_load_case_crew_point_replaces_by_name(vehicle):
     out = apply_load_case(vehicle, LoadCase("c", 100.0, (0.0, 0.0, 0.0), crew=(seat,)))
     assert [c.name for c in out.crew] == [c.name for c in vehicle.crew]
     assert (out.driver.x, out.driver.z) == (1.0, 0.5)  # CG unmoved: payload at the CG
+
+
+def test_margin_table_shares_equal_loops_and_sees_the_load_case():
+    """Controllers with the same feedback gain (LQR with and without preview, the MPC's
+    linear region) get identical margins; a load case changes the plant, so it changes the
+    LQR's margins, and every linear loop of the bundled design is stable (its spectral radius
+    from linear_checks below 1 agrees)."""
+    from tracksusp.study.robustness import margin_table
+
+    design = load_design("m113_active")
+    m = margin_table(design, ["lqr", "lqr_nopreview"])
+    a = m[m.controller == "lqr"].reset_index(drop=True)
+    b = m[m.controller == "lqr_nopreview"].reset_index(drop=True)
+    cols = ["disk_margin", "gain_margin_db", "peak_sensitivity"]
+    np.testing.assert_array_equal(a[cols].to_numpy(), b[cols].to_numpy())
+    nominal = a[a.load_case == "nominal"]["disk_margin"].to_numpy()
+    loaded = a[a.load_case != "nominal"]["disk_margin"].to_numpy()
+    assert loaded.size == nominal.size and np.max(np.abs(loaded - nominal)) > 1e-3
+    assert m["closed_loop_stable"].all()
+    # α = 1/||S - 1/2||∞ ≤ 2/(... ) bound: a disk margin α guarantees |S| ≤ 1/α + 1/2
+    assert (m["peak_sensitivity"] <= 1.0 / m["disk_margin"] + 0.5 + 1e-9).all()

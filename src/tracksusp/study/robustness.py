@@ -46,6 +46,7 @@ across controllers and cases), so the table is reproducible and independent of t
 
 from __future__ import annotations
 
+import copy
 import itertools
 import math
 import os
@@ -57,8 +58,10 @@ import numpy as np
 import pandas as pd
 
 from tracksusp.active.faults import ActuatorFailure, Perturbed, PreviewError, sensor_error
+from tracksusp.active.margins import closed_loop_stability, loop_margins
 from tracksusp.active.model import DesignModel, design_model
 from tracksusp.active.spec import controllers_for, default_wheels
+from tracksusp.active.systems import has_system
 from tracksusp.controller import Controller
 from tracksusp.design import Design, as_design
 from tracksusp.errors import AttitudeError, DesignError, NumericalError, check_positive
@@ -78,6 +81,7 @@ __all__ = [
     "QUICK_GRID",
     "robustness_table",
     "linear_checks",
+    "margin_table",
     "level_text",
     "feedback_loop",
     "worst_case",
@@ -466,19 +470,17 @@ def _share_key(run: _Run, ctrl: Controller, vehicle) -> tuple:
 # linear checks: the seam for the controllers-as-systems layer
 # ---------------------------------------------------------------------------------------------
 def linear_checks(controller: Controller, vehicle, failure: ActuatorFailure | None = None) -> dict:
-    """Closed-loop stability of a state-feedback controller on the linear model of ``vehicle``.
+    """Closed-loop stability of a controller on the linear model of ``vehicle``.
 
     For a controller with a feedback gain ``K`` on a design model (LQR; the MPC, whose law
     is the LQR's while no constraint binds), the loop ``X⁺ = (Φ − Γ K) X`` is formed on the
     sampled design model of ``vehicle`` (the loaded plant) with the plant's actuator
     (``controller.actuator``: a perturbed bandwidth) and a failed actuator's input removed;
-    the preview feed-forward does not change stability. Other controllers (LQG's estimator
-    loop, skyhook, passive) give None/NaN.
-
-    This is the one place the robustness table takes its linear columns from: after
-    :mod:`tracksusp.active.margins` (closed loops of the controllers as systems, margins at
-    the actuator inputs) is available, its ``closed_loop_stability(controller, vehicle)``
-    and ``loop_margins(controller, vehicle)`` belong here, for every controller.
+    the preview feed-forward does not change stability. The other linear controllers (LQG
+    with its estimator, skyhook) are closed as systems by
+    :func:`tracksusp.active.margins.closed_loop_stability` on the same loaded plant and
+    actuator (with a failed actuator: not computed, None); passive and controllers without a
+    linear system give None/NaN. Margins at the actuator inputs: :func:`margin_table`.
 
     Parameters
     ----------
@@ -494,10 +496,18 @@ def linear_checks(controller: Controller, vehicle, failure: ActuatorFailure | No
         loop, < 1 when stable; NaN when not computed).
     """
     loop = feedback_loop(controller, vehicle, failure)
-    if loop is None:
+    if loop is not None:
+        rho = float(np.max(np.abs(np.linalg.eigvals(loop[0]))))
+        return {"cl_stable": bool(rho < 1.0), "cl_spectral_radius": rho}
+    inner = controller.inner if isinstance(controller, Perturbed) else controller
+    if failure is not None or not has_system(inner):
         return {"cl_stable": None, "cl_spectral_radius": math.nan}
-    rho = float(np.max(np.abs(np.linalg.eigvals(loop[0]))))
-    return {"cl_stable": bool(rho < 1.0), "cl_spectral_radius": rho}
+    # the controller as a system (LQG's estimator loop, skyhook) on the loaded plant, with the
+    # plant's actuator (a perturbed bandwidth): one shallow copy carries that actuator
+    seen = copy.copy(inner)
+    seen.actuator = controller.actuator
+    stab = closed_loop_stability(seen, vehicle)
+    return {"cl_stable": bool(stab.stable), "cl_spectral_radius": float(stab.spectral_radius)}
 
 
 def feedback_loop(
@@ -807,3 +817,53 @@ def axis_effects(table: pd.DataFrame, metric: str = "pitch_acc_ratio") -> pd.Dat
                 }
             )
     return pd.DataFrame(rows, columns=["axis", "level", "controller", "alone", "worst", "median"])
+
+
+def margin_table(design=None, controllers=None, speed: float = 30 / 3.6) -> pd.DataFrame:
+    """Loop-at-a-time margins at the actuator inputs of every linear controller of a design,
+    on the nominal vehicle and on every load case (the controller designed once, nominal).
+
+    Parameters
+    ----------
+    design : Design, path or None
+        Default the bundled M113.
+    controllers : sequence of str, optional
+        Names in the design; default every controller with a linear system
+        (:func:`tracksusp.active.systems.has_system`: LQR, LQG, skyhook, MPC in its linear
+        region).
+    speed : float
+        Speed (m/s) of an LQG's filter (the LQR's preview does not change the loop).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per controller × load case × broken loop: ``controller``, ``load_case``,
+        ``closed_loop_stable``, and the :class:`tracksusp.active.margins.LoopMargin` fields
+        (``input``, ``gain_margin_db``, ``phase_margin_deg``, ``disk_margin``,
+        ``peak_sensitivity`` ...), from :func:`tracksusp.active.margins.loop_margins`.
+    """
+    design = as_design(design)
+    check_positive("speed", speed, "m/s")
+    ctrls = _studied(design, controllers)
+    vehicles = {NOMINAL.name: design.vehicle}
+    vehicles.update({c.name: apply_load_case(design.vehicle, c) for c in design.load_cases})
+    frames = []
+    done: dict[tuple, pd.DataFrame] = {}
+    for name, ctrl in ctrls.items():
+        if not has_system(ctrl):
+            continue
+        # controllers with the same feedback loop (an LQR with and without preview, the MPC's
+        # linear region) have the same margins: computed once
+        K = getattr(ctrl, "K", None)
+        loop = ("K", np.asarray(K).tobytes(), ctrl.dt, ctrl.actuator) if K is not None else id(ctrl)
+        for case, vehicle in vehicles.items():
+            if (loop, case) not in done:
+                m = loop_margins(ctrl, vehicle, speed=speed)
+                f = m.to_frame().drop(columns=["controller", "vehicle"], errors="ignore")
+                f["closed_loop_stable"] = m.closed_loop_stable
+                done[(loop, case)] = f
+            f = done[(loop, case)].copy()
+            f.insert(0, "load_case", case)
+            f.insert(0, "controller", name)
+            frames.append(f)
+    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()

@@ -10,7 +10,13 @@ import pandas as pd
 
 from tracksusp.plots.robustness import plot_axis_effects, plot_worst_case
 from tracksusp.report.blocks import ReportContext, Section
-from tracksusp.study.robustness import QUICK_GRID, axis_effects, robustness_table, worst_case
+from tracksusp.study.robustness import (
+    QUICK_GRID,
+    axis_effects,
+    margin_table,
+    robustness_table,
+    worst_case,
+)
 
 __all__ = ["robustness_section"]
 
@@ -18,6 +24,8 @@ __all__ = ["robustness_section"]
 def _fmt(x, spec: str = ".3g") -> str:
     if x is None or (isinstance(x, float) and math.isnan(x)):
         return "–"
+    if isinstance(x, float) and math.isinf(x):
+        return "unlimited" if x > 0 else "−unlimited"
     return format(x, spec)
 
 
@@ -110,6 +118,53 @@ def robustness_section(ctx: ReportContext) -> Section:
         plot_worst_case(worst),
         "Worst pitch-acceleration ratio to nominal per controller, with the setting of that run",
     )
+    if ctx.quick:
+        s.text(
+            "Stability margins at the actuator inputs are left out of a quick report "
+            "(`tracksusp.study.robustness.margin_table`)."
+        )
+    else:
+        ctx.progress("  robustness: loop-at-a-time margins at the actuator inputs")
+        margins = margin_table(design)
+        if len(margins):
+            worst_loop = margins.loc[
+                margins.groupby(["controller", "load_case"])["disk_margin"].idxmin()
+            ]
+            ctx.metrics["robustness"]["min_disk_margin"] = {
+                f"{r.controller}/{r.load_case}": float(r.disk_margin)
+                for r in worst_loop.itertuples()
+            }
+            s.table(
+                "robustness_margins",
+                pd.DataFrame(
+                    {
+                        "controller": worst_loop["controller"],
+                        "load case": worst_loop["load_case"],
+                        "closed loop": worst_loop["closed_loop_stable"].map(
+                            lambda b: "stable" if b else "UNSTABLE"
+                        ),
+                        "weakest loop": worst_loop["input"],
+                        "disk margin α": worst_loop["disk_margin"].map(lambda x: _fmt(x, ".2f")),
+                        "disk gain margin (dB)": worst_loop["disk_gain_margin_db"].map(
+                            lambda x: _fmt(x, ".1f")
+                        ),
+                        "disk phase margin (°)": worst_loop["disk_phase_margin_deg"].map(
+                            lambda x: _fmt(x, ".0f")
+                        ),
+                        "gain margin (dB)": worst_loop["gain_margin_db"].map(
+                            lambda x: _fmt(x, ".1f")
+                        ),
+                        "peak |S|": worst_loop["peak_sensitivity"].map(lambda x: _fmt(x, ".2f")),
+                    }
+                ),
+                "Loop-at-a-time margins at the actuator commands of the linear controllers "
+                "(tracksusp.active.margins.loop_margins: one loop broken, the others closed, on "
+                "the sampled linear plant of the nominal vehicle and of each load case; the "
+                "controller designed once, empty). The weakest loop of each controller is shown: "
+                "the balanced disk margin α (every simultaneous gain and phase change inside its "
+                "disk keeps the loop stable), the classical gain margin and the sensitivity peak. "
+                "The MPC is taken in its linear region (its law equals the LQR's there).",
+            )
     effects = axis_effects(table, "pitch_acc_ratio")
     if len(effects):
         s.figure(
