@@ -7,7 +7,11 @@ corners and actuators) and the controller's forces back into plant inputs.
 ``y = loop.make_step(controller.step(y))`` until ``loop.done``. Controllers are called every
 ``controller.dt`` (a multiple of the output step); the command is limited to
 ``±force_limit`` and held (zero-order) until the next call; a finite actuator bandwidth is a
-first-order lag, simulated as plant states.
+first-order lag, simulated as plant states. A semi-active controller
+(:class:`~tracksusp.semi_active_damper.SemiActiveSpec`) commands damping coefficients
+instead: they are clipped to ``[c_min, c_max]`` and held, and the plant turns them into the
+force ``−c·ḋ`` at every integration step (trajectory signals ``c_cmd[i]``, ``c_damper[i]``,
+``damper_power[i]``; ``u[i]`` is the damper's force).
 """
 
 from __future__ import annotations
@@ -22,6 +26,7 @@ from tracksusp.errors import DesignError, NumericalError
 from tracksusp.geometry import HullGeometry, hull_geometry
 from tracksusp.linear.model import linear_model
 from tracksusp.road import corner_excitation
+from tracksusp.semi_active_damper import is_semi_active
 from tracksusp.sim.trajectory import Trajectory
 from tracksusp.vehicle import Vehicle
 
@@ -256,7 +261,14 @@ class ClosedLoop:
         self.runner = runner
         self.controller = controller
         self.view = ControllerView(controller, vehicle, runner, road, speed, start)
-        self.force_limit = controller.actuator.force_limit
+        act = controller.actuator
+        self.force_limit = act.force_limit
+        self.semi_active = is_semi_active(act)
+        # command range: forces ±force_limit, or a semi-active valve's [c_min, c_max]
+        if self.semi_active:
+            self._range = (act.c_min, act.c_max)
+        else:
+            self._range = (-act.force_limit, act.force_limit)
         self.n_samples, self.per_call, self.dt = int(n_samples), int(per_call), float(dt)
         N = self.n_samples
         self._X = np.empty((runner.n_x, N + 1), order="F")
@@ -300,7 +312,8 @@ class ClosedLoop:
         force : array_like, shape (n_actuated_corners,)
             Per-side force command at the controller's actuated corners (N), clipped to
             ``±force_limit`` and held (zero-order) for ``per_call`` output steps (fewer at the
-            end of the run).
+            end of the run). For a semi-active controller: the damping coefficients
+            (N·s/m), clipped to ``[c_min, c_max]``.
 
         Returns
         -------
@@ -327,11 +340,11 @@ class ClosedLoop:
             raise NumericalError(
                 f"controller {self.controller.name!r} returned a non-finite force", tk
             )
-        limit = self.force_limit
+        lo, hi = self._range
         self.calls += 1
-        if np.any(np.abs(f) > limit):
+        if np.any(f > hi) or np.any(f < lo):
             self.saturated_calls += 1
-        u = self.view.force_map @ np.clip(f, -limit, limit)
+        u = self.view.force_map @ np.clip(f, lo, hi)
         k0 = self.k
         k1 = min(k0 + self.per_call, self.n_samples)
         X = self.runner.advance(self.x, k0, k1, u)
@@ -370,7 +383,8 @@ class ClosedLoop:
         U[:, k] = self._u
         runner = self.runner
         Y = np.vstack([runner.outputs(X, U), U])
-        names = runner.all_names + tuple(f"u_cmd{runner.geo.suffix[c]}" for c in runner.actuated)
+        cmd = "c_cmd" if self.semi_active else "u_cmd"
+        names = runner.all_names + tuple(f"{cmd}{runner.geo.suffix[c]}" for c in runner.actuated)
         meta = dict(self.meta)
         meta.update(
             {

@@ -69,6 +69,7 @@ from tracksusp.errors import DesignError, NumericalError, check_choice, check_po
 from tracksusp.geometry import HullGeometry, hull_geometry
 from tracksusp.linear.model import linear_model
 from tracksusp.lti import dot_name, hull_matrices
+from tracksusp.semi_active_damper import is_semi_active
 from tracksusp.sim.characteristics import (
     STOP_PROGRESSION,
     STOP_STIFFNESS,
@@ -78,7 +79,7 @@ from tracksusp.sim.characteristics import (
     spring_table,
     stop_tangent_stiffness,
 )
-from tracksusp.vehicle import GRAVITY, Vehicle
+from tracksusp.vehicle import GRAVITY, Damper, Vehicle
 
 __all__ = [
     "GEOMETRIES",
@@ -241,13 +242,21 @@ class NonlinearPlant:
                 )
         self.actuated = tuple(c for c in range(nc) if geo.station[c] + 1 in act_st)
         self.n_u = len(self.actuated)
+        # semi-active dampers: the input is the commanded coefficient, the lag state (finite
+        # valve bandwidth) the coefficient c, and the force −c·ḋ is evaluated continuously
+        self.semi_active = is_semi_active(actuator)
+        self.semi_corners = self.actuated if self.semi_active else ()
         self.has_lag = actuator is not None and actuator.time_constant > 0.0
         self.n_lag = self.n_u if self.has_lag else 0
         self.hanging = rigid and self.lift_off_law == "hanging"
         # one hanging state per corner WITH a damper (without one the wheel relaxes instantly
         # and the clipped force is exact: no state needed)
         self.hang_corners = (
-            tuple(c for c in range(nc) if vehicle.stations[geo.station[c]].damper is not None)
+            tuple(
+                c
+                for c in range(nc)
+                if vehicle.stations[geo.station[c]].damper is not None or c in self.semi_corners
+            )
             if self.hanging
             else ()
         )
@@ -258,7 +267,10 @@ class NonlinearPlant:
         self.states = (
             coords
             + tuple(dot_name(c) for c in coords)
-            + tuple(f"f_act{geo.suffix[c]}" for c in self.actuated[: self.n_lag])
+            + tuple(
+                f"{'c_damper' if self.semi_active else 'f_act'}{geo.suffix[c]}"
+                for c in self.actuated[: self.n_lag]
+            )
             + tuple(f"s_spring{geo.suffix[c]}" for c in self.hang_corners)
         )
         self.suffix = geo.suffix
@@ -284,14 +296,18 @@ class NonlinearPlant:
             self.actuated,
             self.has_lag,
             len(vehicle.crew),
+            self.semi_active,
         )
         self._build()
         self.static = self._solve_static()
         self._set_static(self.static)
+        # a semi-active valve's coefficient starts at c_min (open)
+        lag0 = np.full(self.n_lag, actuator.c_min if self.semi_active else 0.0)
         self.x_static = np.concatenate(
             [
                 self.static.q,
-                np.zeros(self.n_p + self.n_lag),
+                np.zeros(self.n_p),
+                lag0,
                 self.static.compression[list(self.hang_corners)],
             ]
         )
@@ -351,6 +367,9 @@ class NonlinearPlant:
             c_t = P.add("c_t", geo.per_corner([s.contact_damping for s in veh.stations]))
         if self.has_lag:
             tau = P.add("tau", np.full(self.n_lag, self.actuator.time_constant))
+        if self.semi_active:
+            c_lo = P.add("c_min", np.full(self.n_u, self.actuator.c_min))
+            c_hi = P.add("c_max", np.full(self.n_u, self.actuator.c_max))
         crew = P.add("crew", [v for c in veh.crew for v in (c.x, c.y, c.z)] or [0.0])
         q0 = P.add("q0", np.zeros(n_p))
         s0 = P.add("s0", np.zeros(nc))
@@ -372,6 +391,15 @@ class NonlinearPlant:
             delta = z + xc * phi + yc * psi
         Jc = ca.jacobian(delta, qh)  # (nc, nq)
         delta_dot = ca.mtimes(Jc, qhd)
+        lag = x[2 * n_p : 2 * n_p + self.n_lag]
+        if self.semi_active:
+            # the commanded coefficient, clipped; through the valve's lag when it has one. The
+            # delivered coefficient is clipped again so that it is within range exactly.
+            u_clip = ca.fmin(ca.fmax(u, c_lo), c_hi)
+            c_now = ca.fmin(ca.fmax(lag, c_lo), c_hi) if self.has_lag else u_clip
+            c_semi = {c: c_now[j] for j, c in enumerate(self.actuated)}
+        else:
+            c_semi = {}
         if rigid:
             s = w - delta
             sd = wd - delta_dot
@@ -391,7 +419,9 @@ class NonlinearPlant:
                     else MonotoneTable.expression(s[c], spring_p[c], tab.n)
                 )
                 dt_ = self._damper_tables[c]
-                if dt_ is not None:
+                if c in c_semi:  # semi-active: F = c·(compression rate) = −c·ḋ
+                    f_damp.append(c_semi[c] * sd[c])
+                elif dt_ is not None:
                     f_damp.append(-MonotoneTable.expression(-sd[c], damper_p[c], dt_.n))
                 elif self._dampers[c] is None:
                     f_damp.append(ca.SX(0.0))
@@ -407,10 +437,9 @@ class NonlinearPlant:
 
         f_spring, f_damp, f_stop = elements(s, sd)
         f_act = []
-        lag = x[2 * n_p : 2 * n_p + self.n_lag]
         act_force = lag if self.has_lag else u
         for c in range(nc):
-            if c in self.actuated:
+            if c in self.actuated and not self.semi_active:
                 f_act.append(act_force[self.actuated.index(c)])
             else:
                 f_act.append(ca.SX(0.0))
@@ -431,7 +460,9 @@ class NonlinearPlant:
                     continue
                 g_c = self._free_force(c, sh[c], spring_p, C, stops, f_act[c])
                 inv = self._damper_inverses[c]
-                if inv is None:
+                if c in c_semi:  # c·v = −g with c ≥ c_min > 0
+                    v_free = -g_c / c_semi[c]
+                elif inv is None:
                     v_free = -g_c * ca.if_else(g_c <= 0, inv_mu1[c], inv_mu2[c])
                 else:  # Fd(v) = −T(−v) = −g  →  v = −T⁻¹(g)
                     v_free = -MonotoneTable.expression(g_c, inverse_p[c], inv.n)
@@ -488,7 +519,7 @@ class NonlinearPlant:
             qdd_w = (-F_unit + contact) / m_w - g
             parts = [qd, qdd_h, qdd_w]
         if self.has_lag:
-            parts.append((u - lag) / tau)
+            parts.append(((u_clip if self.semi_active else u) - lag) / tau)
         if self.hanging:
             parts.append(s_dot_hang)
         xdot = ca.vertcat(*parts)
@@ -540,7 +571,13 @@ class NonlinearPlant:
             else:
                 put(f"bump_stop{sfx[c]}", ca.SX(0.0))
         for j, c in enumerate(self.actuated):
-            put(f"u{sfx[c]}", act_force[j])
+            # delivered actuator force; for a semi-active damper its force −c·ḋ
+            put(f"u{sfx[c]}", Fd[c] if self.semi_active else act_force[j])
+        for c in self.semi_corners:
+            put(f"c_damper{sfx[c]}", c_semi[c])
+        for c in self.semi_corners:
+            # the damper's mechanical power F·ḋ (W, per side): −c·ḋ², never positive
+            put(f"damper_power{sfx[c]}", Fd[c] * (-sd_defl[c]))
         if self.hanging:
             for j, c in enumerate(self.hang_corners):
                 put(f"s_spring{sfx[c]}", x[2 * n_p + self.n_lag + j])
@@ -591,7 +628,7 @@ class NonlinearPlant:
         w0, wd0, u0 = self._zero_inputs()
         # hanging-wheel states far below the road: every wheel in contact during the solve
         hang0 = np.full(self.n_hang, -_FAR)
-        xs = ca.vertcat(qs, ca.DM.zeros(n_p + self.n_lag), hang0)
+        xs = ca.vertcat(qs, ca.DM.zeros(n_p), self._lag0(), hang0)
         Mdiag = self._mass_diag()
         res = self._static_res(xs, w0, wd0, u0, self.p)  # generalised force imbalance (N, N·m)
         fres = ca.Function("res", [qs], [res, ca.jacobian(res, qs)])
@@ -625,11 +662,15 @@ class NonlinearPlant:
             raise NumericalError(
                 f"static equilibrium not found (imbalance {resid:.3g} after {it} iterations)"
             )
-        x = np.concatenate([q, np.zeros(n_p + self.n_lag), hang0])
+        x = np.concatenate([q, np.zeros(n_p), self._lag0(), hang0])
         Fs, F, N, s = (np.asarray(v).ravel() for v in self._static_fun(x, w0, wd0, u0, self.p))
         if np.any(F <= 0) or np.any(N <= 0):
             raise NumericalError("static equilibrium has a wheel off the ground")
         return StaticEquilibrium(q, s, F, N, resid, it)
+
+    def _lag0(self) -> np.ndarray:
+        """Lag states at rest: forces 0, or a semi-active valve's coefficient c_min."""
+        return np.full(self.n_lag, self.actuator.c_min if self.semi_active else 0.0)
 
     def _mass_diag(self) -> np.ndarray:
         m = np.diag(self.geometry_.mass_matrix)
@@ -732,8 +773,12 @@ class NonlinearPlant:
             if (with_stops and self.bump_stops)
             else 0.0
         )
+        semi_st = set(self.actuator.stations) if self.semi_active else set()
+        c_hi = self.actuator.c_max if self.semi_active else 0.0
         for i, s in enumerate(veh.stations):
             d = s.damper
+            if i + 1 in semi_st:  # the semi-active damper at its firmest
+                d = Damper(c_hi, c_hi)
             mu = 0.0 if d is None else max(d.compression, d.rebound)
             tab = damper_table(d)
             if tab is not None:
@@ -759,8 +804,11 @@ class NonlinearPlant:
             # hanging-wheel states: dṡ/ds = −(C + k_stop)/μ (damper's softest slope), and the
             # drift correction 1/τ
             lam = max(lam, 1.0 / HANG_TAU)
-            for st_ in veh.stations:
+            for i, st_ in enumerate(veh.stations):
                 d = st_.damper
+                if i + 1 in semi_st:  # the semi-active damper at its softest
+                    c_lo = self.actuator.c_min
+                    d = Damper(c_lo, c_lo)
                 if d is None:
                     continue
                 tab = damper_table(d)

@@ -43,6 +43,7 @@ from tracksusp.controller import ActuatorSpec
 from tracksusp.errors import DesignError, check_positive
 from tracksusp.linear.model import linear_model
 from tracksusp.road.hermite import hermite_coefficients, hermite_fractions
+from tracksusp.semi_active_damper import is_semi_active
 from tracksusp.sim.plant import NonlinearPlant, effective_vehicle
 from tracksusp.sim.rk4 import BlockIntegrator
 
@@ -135,6 +136,14 @@ class LinearRunner:
     """
 
     def __init__(self, vehicle, dofs, wheels, actuator: ActuatorSpec | None, dt, W, WD):
+        if is_semi_active(actuator):
+            raise DesignError(
+                "model",
+                "linear",
+                "'nonlinear' for a semi-active damper (its force −c(t)·ḋ is bilinear; the "
+                "nonlinear plant with geometry='linear', bump_stops=False, lift_off=False is "
+                "the linear vehicle with it)",
+            )
         veh = effective_vehicle(vehicle, actuator)
         act = tuple(actuator.stations) if actuator is not None else False
         lm = linear_model(veh, dofs, wheels, act)
