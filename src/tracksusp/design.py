@@ -29,7 +29,12 @@ from typing import Any
 
 import numpy as np
 
-from tracksusp.active.spec import ControllerSpec, parse_active_section, parse_controllers_section
+from tracksusp.active.spec import (
+    ControllerSpec,
+    parse_active_section,
+    parse_controllers_section,
+    parse_semi_active_section,
+)
 from tracksusp.controller import ActuatorSpec
 from tracksusp.errors import DesignError
 from tracksusp.linear.model import linear_model
@@ -63,6 +68,7 @@ _TOP_KEYS = {
     "active",
     "controllers",
     "study",
+    "semi_active",
 }
 _VEHICLE_KEYS = {
     "sprung_mass",
@@ -95,6 +101,7 @@ _SECTION_PARSERS = {
     "active": parse_active_section,
     "controllers": parse_controllers_section,
     "study": parse_study_section,
+    "semi_active": parse_semi_active_section,
 }
 
 
@@ -120,6 +127,9 @@ class Design:
         ``[study]`` settings (:func:`tracksusp.study.settings.parse_study_section`).
     sources, assumptions : dict of str to str
         Where each number comes from; what is assumed and why.
+    semi_active : SemiActiveSpec or None
+        ``[semi_active]`` (:func:`tracksusp.active.spec.parse_semi_active_section`); None when
+        absent (:func:`tracksusp.active.spec.default_semi_active` is then used).
     running_gear : tuple or None
         What :func:`tracksusp.running_gear.arm_vehicle` derived from ``[vehicle.arm]``
         (one :class:`~tracksusp.running_gear.DerivedStation` per station), else None.
@@ -140,6 +150,7 @@ class Design:
     sources: dict[str, str] = field(default_factory=dict)
     assumptions: dict[str, str] = field(default_factory=dict)
     running_gear: tuple | None = None
+    semi_active: Any = None
     source: str = field(default="", compare=False)
     document: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
     folder: str = field(default="", compare=False, repr=False)
@@ -723,6 +734,7 @@ def _from_document(doc: dict, base_dir: Path, source: str) -> Design:
         sources=texts["sources"],
         assumptions=texts["assumptions"],
         running_gear=None if running_gear is None else tuple(running_gear),
+        semi_active=sections.get("semi_active"),
         source=source,
         document=doc,
         folder=str(base_dir),

@@ -73,7 +73,7 @@ def project_force(force, defl_dot, c_min: float, c_max: float) -> np.ndarray:
     """
     f = np.asarray(force, dtype=float)
     v = np.asarray(defl_dot, dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         c = np.where(v != 0.0, -f / np.where(v != 0.0, v, 1.0), c_min)
     return np.clip(c, c_min, c_max)
 

@@ -46,6 +46,15 @@
     solver = "dual"              # QP solver (tracksusp.active.qp_solvers.SOLVERS)
     stroke = 0.1                 # m, soft stroke limit (default: each station's travel)
 
+``[semi_active]`` (a :class:`~tracksusp.semi_active_damper.SemiActiveSpec`: controllable
+dampers replacing the passive ones at their stations; :func:`parse_semi_active_section`)::
+
+    [semi_active]
+    stations = [1, 2, 5]         # default: the vehicle's damper stations
+    c_min = 3.0e3                # N·s/m, valve open (> 0)
+    c_max = 55.0e3               # N·s/m, valve closed
+    bandwidth_hz = 30.0          # Hz, first-order lag of the coefficient; omit for ideal
+
 Bryson's-rule defaults (:mod:`tracksusp.active.cost`): a term at its allowed value costs its
 relative weight; allowed bounce acceleration 1 m/s², pitch acceleration the one giving that
 at the driver, stroke the smaller of jounce and rebound travel, force the force limit.
@@ -71,6 +80,7 @@ from tracksusp.active.skyhook import Skyhook
 from tracksusp.controller import ActuatorSpec, Controller, Passive
 from tracksusp.errors import DesignError
 from tracksusp.linear import linear_model
+from tracksusp.semi_active_damper import SemiActiveSpec, semi_active_spec
 
 __all__ = [
     "ControllerSpec",
@@ -83,6 +93,9 @@ __all__ = [
     "build_controller",
     "controllers_for",
     "actuator_for",
+    "parse_semi_active_section",
+    "default_semi_active",
+    "semi_active_for",
 ]
 
 #: Controller types a design file may name.
@@ -416,3 +429,69 @@ def controllers_for(design, names=None) -> dict[str, Controller]:
             raise DesignError("controllers", n, "one of " + ", ".join(sorted(set(specs))))
         out[n] = build_controller(spec, design)
     return out
+
+
+# ---------------------------------------------------------------------------------------------
+# [semi_active]
+# ---------------------------------------------------------------------------------------------
+#: Default semi-active range as multiples of the passive damper's average coefficient μ:
+#: valve open (c_min) and closed (c_max) (assumption: CVD/MR dampers span about 0.1-0.2 μ to
+#: 3-4 μ), and the valve bandwidth (Hz; CVD and MR valves respond in 5-15 ms).
+DEFAULT_SEMI_ACTIVE = {"c_min": 0.2, "c_max": 3.5, "bandwidth_hz": 30.0}
+
+
+def parse_semi_active_section(table, keypath: str, base_dir, vehicle) -> SemiActiveSpec:
+    """Parse ``[semi_active]`` into a :class:`~tracksusp.semi_active_damper.SemiActiveSpec`.
+
+    Keys (see the module docstring): ``stations`` (default the vehicle's damper stations, else
+    all), ``c_min`` and ``c_max`` (N·s/m, required, ``0 < c_min ≤ c_max``), ``bandwidth_hz``
+    (Hz, default ideal). Every error names ``semi_active.<key>``.
+    """
+    table = _table(table, keypath)
+    _unknown(table, {"stations", "c_min", "c_max", "bandwidth_hz"}, keypath)
+    n = vehicle.n_stations
+    stations = (
+        _stations(table["stations"], f"{keypath}.stations", n)
+        if "stations" in table
+        else (vehicle.damper_stations or tuple(range(1, n + 1)))
+    )
+    for key in ("c_min", "c_max"):
+        if key not in table:
+            raise DesignError(f"{keypath}.{key}", None, "a damping coefficient in N·s/m (missing)")
+    c_min = _num(table, "c_min", keypath, positive=True, unit="N·s/m")
+    c_max = _num(table, "c_max", keypath, positive=True, unit="N·s/m")
+    if c_min > c_max:
+        raise DesignError(f"{keypath}.c_min", c_min, f"at most c_max = {c_max:g} N·s/m")
+    bw = (
+        _num(table, "bandwidth_hz", keypath, positive=True, unit="Hz", allow_inf=True)
+        if "bandwidth_hz" in table
+        else math.inf
+    )
+    return semi_active_spec(stations, c_min, c_max, bw)
+
+
+def default_semi_active(vehicle) -> SemiActiveSpec:
+    """The semi-active dampers used when a design has no ``[semi_active]`` (assumption).
+
+    At the vehicle's damper stations (all stations if it has none), with the range
+    :data:`DEFAULT_SEMI_ACTIVE` times the mean passive coefficient μ (the average of
+    compression and rebound over the damped stations; 15.85 kN·s/m for the M113: 3.2 to
+    55.5 kN·s/m, 30 Hz).
+    """
+    damped = [s.damper for s in vehicle.stations if s.damper is not None]
+    if damped:
+        mu = float(np.mean([d.average for d in damped]))
+    else:  # no damper: 30 % of critical damping of one station's spring on its share of mass
+        k = float(np.mean(vehicle.stiffness))
+        mu = 0.6 * math.sqrt(k * vehicle.sprung_mass / (2 * vehicle.n_stations))
+    d = DEFAULT_SEMI_ACTIVE
+    stations = vehicle.damper_stations or tuple(range(1, vehicle.n_stations + 1))
+    return semi_active_spec(stations, d["c_min"] * mu, d["c_max"] * mu, d["bandwidth_hz"])
+
+
+def semi_active_for(design) -> SemiActiveSpec:
+    """The design's ``[semi_active]`` dampers, or :func:`default_semi_active` (a bare Vehicle
+    too)."""
+    vehicle = getattr(design, "vehicle", design)
+    spec = getattr(design, "semi_active", None)
+    return spec if isinstance(spec, SemiActiveSpec) else default_semi_active(vehicle)
