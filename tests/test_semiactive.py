@@ -294,8 +294,8 @@ SPEC_IDEAL = semi_active_spec(STATIONS, 3.0e3, 55.0e3, math.inf)
 # semi-active MPC
 # ---------------------------------------------------------------------------------------------
 def test_semi_active_mpc_plans_satisfy_their_constraints():
-    """Each sample's plan keeps every stage's force in the damper's interval at the stroke
-    velocity measured then (tolerance: the MPC's own acceptance of a plan, 1e-6 of the force
+    """Each sample's plan keeps the force of its first ``hold`` stages in the damper's
+    interval at the stroke velocity measured then (later stages within the force limit) (tolerance: the MPC's own acceptance of a plan, 1e-6 of the force
     scale), the bounds bind on some samples, and the command gives the plan's first force."""
     act = design_actuator(SPEC_IDEAL, 10e3)
     mpc = SemiActiveMPC(V, SPEC_IDEAL, act, dt=0.02, horizon=12, preview=3.0)
@@ -313,8 +313,10 @@ def test_semi_active_mpc_plans_satisfy_their_constraints():
         np.testing.assert_allclose(lo, np.clip(want_lo, -10e3, 10e3))
         np.testing.assert_allclose(hi, np.clip(want_hi, -10e3, 10e3))
         U = mpc.last_plan
-        assert np.all(U >= lo - tol) and np.all(U <= hi + tol)
-        bound_active += int(np.any((U <= lo + tol) | (U >= hi - tol)))
+        H = mpc.hold  # stages bounded by the measured velocity; later ones by ±force_limit
+        assert np.all(U[:H] >= lo - tol) and np.all(U[:H] <= hi + tol)
+        assert np.all(np.abs(U[H:]) <= act.force_limit + tol)
+        bound_active += int(np.any((U[:H] <= lo + tol) | (U[:H] >= hi - tol)))
         np.testing.assert_allclose(-c * v, np.clip(mpc.last_force, lo, hi), rtol=1e-9, atol=1e-6)
         steps += 1
         y = loop.make_step(c)
@@ -387,3 +389,49 @@ def test_semi_active_defaults_and_linear_model_refused():
     with pytest.raises(DesignError) as e:
         simulate(V, SineRoad(0.05, 8.0), 5.0, 1.0, "linear", controller=OnOffSkyhook(V, spec))
     assert e.value.field == "model"
+
+
+# ---------------------------------------------------------------------------------------------
+# the comparison study and its power figures
+# ---------------------------------------------------------------------------------------------
+def test_semiactive_comparison_power_columns():
+    """One short drive: the dampers' dissipated power of the passive run equals the damper law
+    integrated independently (Σ sides·μ(ḋ)·ḋ² from the stroke velocities alone, μ1 in
+    compression, μ2 in extension; a hanging wheel's damper dissipates too); the semi-active damper
+    needs no actuator power; the active LQR dissipates nothing in dampers (it replaced them)
+    and its positive power is at most its r.m.s. power."""
+    from tracksusp.road import RoadCase
+    from tracksusp.study.semiactive import semiactive_comparison, suspension_power
+
+    case = RoadCase("class_c", Iso8608Road("C", 200.0, seed=11), (8.0,))
+    table = semiactive_comparison(
+        V,
+        [case],
+        spec=SPEC,
+        laws=("onoff_skyhook", "clipped_lqr"),
+        active=("lqr",),
+        wheels="rigid",
+        duration=3.0,
+        settle=0.5,
+    )
+    assert list(table["controller"]) == ["passive", "onoff_skyhook", "clipped_lqr", "lqr"]
+    assert list(table["kind"]) == ["passive", "semi-active", "semi-active", "active"]
+    semi = table[table["kind"] == "semi-active"]
+    assert np.all(semi["actuator_power_rms"] == 0.0) and np.all(semi["dissipated_power"] > 0)
+    assert np.all((semi["c_mean"] >= SPEC.c_min) & (semi["c_mean"] <= SPEC.c_max))
+    act = table[table["kind"] == "active"].iloc[0]
+    assert act["dissipated_power"] == 0.0
+    assert 0.0 < act["actuator_positive_power"] <= act["actuator_power_rms"]
+    # the passive run, independently
+    traj = simulate(V, case.road, 8.0, 3.0, "nonlinear", wheels="rigid", dt=DT)
+    k = traj.t >= 0.5
+    p = 0.0
+    for i in STATIONS:
+        dd = np.asarray(traj[f"defl_dot[{i}]"])[k]
+        d = V.stations[i - 1].damper
+        mu = np.where(dd < 0.0, d.compression, d.rebound)  # ḋ < 0: compression
+        p = p + 2.0 * mu * dd**2
+    want = float(np.mean(p))
+    got = table.iloc[0]["dissipated_power"]
+    assert got == pytest.approx(want, rel=1e-9)
+    assert suspension_power(traj, V)["actuator_power_rms"] == 0.0

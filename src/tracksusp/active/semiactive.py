@@ -296,10 +296,13 @@ class ClippedLQR(SemiActiveController):
 class SemiActiveMPC(MPC):
     """The MPC with the damper's force bounds at the measured stroke velocities.
 
-    At each sample the force bounds of every stage of the horizon are
+    At each sample the force bounds of the first ``hold`` stages of the horizon are
     ``[−c_max ḋ, −c_min ḋ]`` (sorted, within ``±force_limit`` of the design actuator) at the
-    stroke velocity ``ḋ`` measured now, held over the horizon (the QP's Hessian and
-    constraint matrix stay the precomputed ones; only its bounds change). The first planned
+    stroke velocity ``ḋ`` measured now (the QP's Hessian and constraint matrix stay the
+    precomputed ones; only its bounds change, so it stays a QP). The measured velocity is a
+    fair prediction for a short time only (a quarter period of the 1-2 Hz hull modes is
+    0.12-0.25 s); later stages keep the design actuator's ``±force_limit`` (the plan is
+    re-made every sample, and only its first move is applied). The first planned
     force is applied as the coefficient ``clip(−F₀/ḋ)`` (:func:`project_force`; exact when the
     plan is feasible, the nearest force when the MPC fell back to the LQR).
 
@@ -309,6 +312,9 @@ class SemiActiveMPC(MPC):
     spec : SemiActiveSpec
     actuator : ActuatorSpec, optional
         The design actuator (default :func:`design_actuator` of ``spec``).
+    hold : float
+        Time over which the measured stroke velocity bounds the plan (s); default 0.1 s
+        (at least one stage).
     **options
         Those of :class:`~tracksusp.active.mpc.MPC` (``weights``, ``dt``, ``horizon``,
         ``preview``, ``solver``, ``dofs``, ``wheels``...).
@@ -320,7 +326,14 @@ class SemiActiveMPC(MPC):
     """
 
     def __init__(
-        self, vehicle: Vehicle, spec: SemiActiveSpec, actuator=None, *, name="mpc_sa", **options
+        self,
+        vehicle: Vehicle,
+        spec: SemiActiveSpec,
+        actuator=None,
+        *,
+        hold: float = 0.1,
+        name="mpc_sa",
+        **options,
     ):
         if not isinstance(spec, SemiActiveSpec):
             raise DesignError("spec", spec, "a SemiActiveSpec (tracksusp.semi_active_damper)")
@@ -332,6 +345,8 @@ class SemiActiveMPC(MPC):
         self._v = None
         self.last_bounds = None
         self.last_force = None
+        hold = check_positive("hold", hold, "s")
+        self.hold = int(min(self.horizon, max(1, round(hold / self.dt))))
         self.actuator = spec
 
     # the loop takes the command range from ``actuator``: the semi-active spec
@@ -352,7 +367,7 @@ class SemiActiveMPC(MPC):
         lo, hi = force_bounds(self._v, self.spec.c_min, self.spec.c_max)
         lo, hi = np.clip(lo, -lim, lim), np.clip(hi, -lim, lim)
         self.last_bounds = (lo, hi)
-        idx = L.u_index  # (N, n_u)
+        idx = L.u_index[: self.hold]  # (hold, n_u)
         zs = L.zscale[idx]
         lbx, ubx = data["lbx"].copy(), data["ubx"].copy()
         lbx[idx] = lo[None, :] / zs

@@ -13,6 +13,7 @@ from tracksusp.report.sections.frequency import frequency_section
 from tracksusp.report.sections.nrmm import nrmm_section
 from tracksusp.report.sections.paper import paper_section
 from tracksusp.report.sections.ride import ride_section
+from tracksusp.report.sections.semiactive import semiactive_section
 from tracksusp.report.sections.vehicle import vehicle_section
 
 __all__ = ["SECTIONS"]
@@ -26,5 +27,6 @@ SECTIONS = {
     "nrmm": nrmm_section,
     "fidelity": fidelity_section,
     "active": active_section,
+    "semiactive": semiactive_section,
     "assumptions": assumptions_section,
 }
