@@ -112,6 +112,18 @@ def test_damper_power_never_positive_and_coefficient_in_range(
     assert np.all(cmd >= spec.c_min) and np.all(cmd <= spec.c_max)
 
 
+def test_a_held_force_would_inject_energy():
+    """Why the force is evaluated in the plant: the former skyhook, an ideal force actuator
+    computing −c·ḋ at the sample and holding it (zero-order), pushes with the stroke between
+    samples (F·ḋ > 0), which the semi-active damper above never does."""
+    from tracksusp.active import Skyhook
+
+    held = Skyhook(V, c_sky=30e3, c_min=3e3, c_max=55e3, stations=STATIONS, dt=0.02)
+    road = Iso8608Road("D", 200.0, seed=1)
+    traj = simulate(V, road, 8.0, 4.0, "nonlinear", controller=held, dt=DT)
+    assert np.max(_stack(traj, "u") * _stack(traj, "defl_dot")) > 0.0
+
+
 def test_valve_lag_is_first_order():
     """A step command c_min → c_max: c(t) = c_max − (c_max − c_min)·e^{−t/τ}.
 

@@ -19,6 +19,8 @@ name                         meaning                                            
 ``u[i]``, ``u_cmd[i]``       actuator force per side (+ pushes the hull up), command N
 ``defl[i]``, ``defl_dot[i]`` suspension deflection (extension +) and its rate       m, m/s
 ``force[i]``                 dynamic suspension force on the hull per side           N
+``c_damper[i]``              semi-active damper coefficient (``c_cmd[i]``: command)  N·s/m
+``damper_power[i]``          semi-active damper's mechanical power F·ḋ (≤ 0)         W
 ``contact[i]``               dynamic track-ground contact force per side             N
                              (unsprung: ``k_t·(w − y) + c_t·(ẇ − ẏ)``)
 ``s_spring[i]``              spring compression of a rigid wheel that may hang        m
@@ -79,6 +81,8 @@ _UNITS: list[tuple[re.Pattern, str]] = [
             "N",
         ),
         (rf"^s_spring{_SIDE}{_IDX}$", "m"),
+        (rf"^(c_damper|c_cmd){_SIDE}{_IDX}$", "N·s/m"),
+        (rf"^damper_power{_SIDE}{_IDX}$", "W"),
         (rf"^(lift_off|bump_stop){_SIDE}{_IDX}$", "1"),
         (r"^acc_.+$", "m/s²"),
         (rf"^travel{_SIDE}({_IDX})?$", "1"),

@@ -10,9 +10,57 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import NullFormatter
 
-__all__ = ["plot_ride_power"]
+__all__ = ["plot_ride_power", "plot_semiactive_reductions"]
 
 _MARKER = {"passive": "s", "semi-active": "o", "active": "^"}
+
+
+def plot_semiactive_reductions(table, metric: str = "absorbed_power_reduction") -> Figure:
+    """Bars of ``metric`` (a reduction against passive, shown in %) per road and controller,
+    each controller its own colour; bars beyond −100 % are cut at the axis and labelled.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        ``semiactive_comparison`` table.
+    metric : str
+        A reduction column (``1 − value/passive``).
+    """
+    df = table[table["controller"] != "passive"]
+    cases = list(dict.fromkeys(zip(df["road"], df["speed_kmh"], strict=True)))
+    names = list(dict.fromkeys(df["controller"]))
+    fig = Figure(figsize=(max(7, 1.4 * len(cases)), 4.5), layout="constrained")
+    ax = fig.subplots()
+    width = 0.8 / max(1, len(names))
+    x = np.arange(len(cases))
+    floor = -100.0
+    for j, n in enumerate(names):
+        vals = []
+        for rd, kmh in cases:
+            row = df[(df["road"] == rd) & (df["speed_kmh"] == kmh) & (df["controller"] == n)]
+            vals.append(100.0 * float(row[metric].iloc[0]) if len(row) else np.nan)
+        vals = np.asarray(vals)
+        xs = x + (j - (len(names) - 1) / 2) * width
+        ax.bar(xs, np.maximum(vals, floor), width, label=n, color=f"C{j % 10}")
+        for xi, v in zip(xs, vals, strict=True):
+            if v < floor:
+                ax.annotate(
+                    f"{v:.0f}",
+                    (xi, floor),
+                    xytext=(0, 2),
+                    textcoords="offset points",
+                    ha="center",
+                    va="bottom",
+                    fontsize="x-small",
+                    rotation=90,
+                )
+    ax.set_xticks(x, [f"{rd}\n{kmh:.0f} km/h" for rd, kmh in cases], fontsize="small")
+    ax.axhline(0.0, color="k", lw=0.8)
+    ax.set_ylim(floor * 1.05, 105.0)
+    ax.set_ylabel(metric.replace("_", " ") + " vs passive (%)")
+    ax.grid(True, axis="y", alpha=0.3)
+    fig.legend(loc="outside right center", fontsize="small")
+    return fig
 
 
 def plot_ride_power(table, metric: str = "absorbed_power") -> Figure:

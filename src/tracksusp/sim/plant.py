@@ -41,15 +41,24 @@ corners, multiplicities, signal suffixes), with what the paper's analytic model 
   ``T + m_s g z + Σ ∫F ds`` exactly. The wheel stays at its station's road position (the arm's
   horizontal swing is not modelled). ``geometry="linear"`` uses ``Δ_c = z + x_c φ + y_c ψ``.
 - optional unsprung road-wheel masses (``wheels="unsprung"``) and roll (``dofs`` with
-  ``"roll"``).
+  ``"roll"``);
+- semi-active dampers (an actuator that is a
+  :class:`~tracksusp.semi_active_damper.SemiActiveSpec`): at its corners the input ``u`` is
+  the commanded damping coefficient, clipped to ``[c_min, c_max]``, through the valve's
+  first-order lag as a state ``c_damper[i]`` (finite bandwidth; the state is clipped again
+  where it is used), and the damper force ``c·ṡ = −c·ḋ`` is part of the station force at
+  every evaluation of the right-hand side (the passive damper there is removed; a hanging
+  wheel relaxes at ``ṡ_free = −g/c``). Outputs ``c_damper[i]`` (N·s/m) and
+  ``damper_power[i] = F·ḋ = −c·ḋ² ≤ 0`` (W); ``u[i]`` and ``damper_force[i]`` are its force.
 
 State order (absolute coordinates from the unloaded reference, where every spring is at zero
 compression on a flat road at height 0): the LTI state order of
 ``hull_model(vehicle, dofs, wheels)`` — ``z, phi[, psi][, y...], z_dot, phi_dot[, ...]`` — then
-one first-order actuator-lag state ``f_act`` per actuated corner (when the actuator has a
-finite bandwidth). Inputs: road height ``w`` and velocity ``wdot`` under each corner (m, m/s)
-and the actuator input ``u`` per actuated corner (N per side; the lag's command, or the force
-itself for an ideal actuator).
+one first-order actuator-lag state ``f_act`` (semi-active: ``c_damper``) per actuated corner
+(when the actuator has a finite bandwidth). Inputs: road height ``w`` and velocity ``wdot``
+under each corner (m, m/s) and the actuator input ``u`` per actuated corner (N per side; the
+lag's command, or the force itself for an ideal actuator; semi-active: the coefficient
+command, N·s/m).
 
 Every number of the vehicle enters the CasADi functions as a **parameter vector**, so the
 compiled simulation code depends only on the model's structure (see :mod:`tracksusp.sim.jit`).

@@ -5,8 +5,7 @@ from __future__ import annotations
 import math
 
 from tracksusp.active.spec import semi_active_for
-from tracksusp.plots.active import plot_reductions
-from tracksusp.plots.semiactive import plot_ride_power
+from tracksusp.plots.semiactive import plot_ride_power, plot_semiactive_reductions
 from tracksusp.report.blocks import ReportContext, Section
 from tracksusp.study.semiactive import semiactive_comparison
 
@@ -68,8 +67,9 @@ def semiactive_section(ctx: ReportContext) -> Section:
     )
     s.figure(
         "semiactive_reductions_power",
-        plot_reductions(table, "absorbed_power_reduction"),
-        "Reduction of the driver's absorbed power against the passive dampers.",
+        plot_semiactive_reductions(table, "absorbed_power_reduction"),
+        "Reduction of the driver's absorbed power against the passive dampers (bars below "
+        "−100 % cut, their value written).",
     )
     s.figure(
         "semiactive_ride_power",
