@@ -25,8 +25,8 @@ is not modelled: the table gives the mechanical power only.
 Controllers (names in the table): ``passive``; ``onoff_skyhook``, ``skyhook_sa`` (continuous,
 ``c_sky = c_max``), ``groundhook``, ``clipped_lqr``, ``mpc_sa`` (semi-active); ``lqr``,
 ``mpc`` (active). The clipped LQR and the semi-active MPC take the design's LQR/MPC options
-(weights, preview, horizon) and the ``[active]`` force limit as Bryson's force scale, at the
-semi-active stations.
+(weights, preview; the MPC with :data:`SEMI_MPC_OPTIONS`) and the ``[active]`` force limit as
+Bryson's force scale, at the semi-active stations.
 """
 
 from __future__ import annotations
@@ -88,6 +88,12 @@ POWER_COLUMNS = (
 #: Sample time of the clipped LQR (s): the coefficient is held between samples, so the
 #: damper's force follows the LQR's only at the samples; 10 ms keeps it close.
 CLIPPED_LQR_DT = 0.01
+#: Options of the semi-active MPC over the design's MPC options: a 0.5 s horizon and DAQP. The
+#: damper's bounds keep many constraints active, where DAQP beats the dual active-set solver:
+#: on the 6-wheel Marder at its pitch resonance (8 s drive) DAQP with N = 25 took 2.8 s, the
+#: dual solver 19.7 s (N = 25) and 86.6 s (N = 50), with the same absorbed power (to 1e-5
+#: relative: the terminal cost is the LQR's cost-to-go); on the M113 0.8 s against 0.4 s.
+SEMI_MPC_OPTIONS = {"horizon": 25, "solver": "daqp"}
 
 
 def _spec_options(design: Design, name: str) -> dict:
@@ -133,7 +139,8 @@ def semi_active_controllers(
             out[law] = ClippedLQR(lqr, spec, vehicle)
         elif law == "mpc_sa":
             o = _spec_options(design, "mpc")
-            o["wheels"] = wheels
+            o.pop("solver_options", None)
+            o.update(SEMI_MPC_OPTIONS, wheels=wheels)
             out[law] = SemiActiveMPC(vehicle, spec, design_actuator(spec, force_scale), **o)
         else:
             raise DesignError("laws", law, "one of " + ", ".join(SEMI_ACTIVE_LAWS))
