@@ -29,7 +29,12 @@ from typing import Any
 
 import numpy as np
 
-from tracksusp.active.spec import ControllerSpec, parse_active_section, parse_controllers_section
+from tracksusp.active.spec import (
+    ControllerSpec,
+    parse_active_section,
+    parse_controllers_section,
+    parse_semi_active_section,
+)
 from tracksusp.controller import ActuatorSpec
 from tracksusp.errors import DesignError
 from tracksusp.linear.model import linear_model
@@ -65,6 +70,7 @@ _TOP_KEYS = {
     "controllers",
     "study",
     "load_cases",
+    "semi_active",
 }
 _VEHICLE_KEYS = {
     "sprung_mass",
@@ -98,6 +104,7 @@ _SECTION_PARSERS = {
     "controllers": parse_controllers_section,
     "study": parse_study_section,
     "load_cases": parse_load_cases,
+    "semi_active": parse_semi_active_section,
 }
 
 
@@ -126,6 +133,9 @@ class Design:
     load_cases : tuple of LoadCase
         ``[[load_cases]]`` (:func:`tracksusp.loadcase.parse_load_cases`), in file order; empty
         when absent. The nominal (empty) case is not listed.
+    semi_active : SemiActiveSpec or None
+        ``[semi_active]`` (:func:`tracksusp.active.spec.parse_semi_active_section`); None when
+        absent (:func:`tracksusp.active.spec.default_semi_active` is then used).
     running_gear : tuple or None
         What :func:`tracksusp.running_gear.arm_vehicle` derived from ``[vehicle.arm]``
         (one :class:`~tracksusp.running_gear.DerivedStation` per station), else None.
@@ -147,6 +157,7 @@ class Design:
     assumptions: dict[str, str] = field(default_factory=dict)
     running_gear: tuple | None = None
     load_cases: tuple[LoadCase, ...] = ()
+    semi_active: Any = None
     source: str = field(default="", compare=False)
     document: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
     folder: str = field(default="", compare=False, repr=False)
@@ -744,6 +755,7 @@ def _from_document(doc: dict, base_dir: Path, source: str) -> Design:
         assumptions=texts["assumptions"],
         running_gear=None if running_gear is None else tuple(running_gear),
         load_cases=sections.get("load_cases", ()),
+        semi_active=sections.get("semi_active"),
         source=source,
         document=doc,
         folder=str(base_dir),
