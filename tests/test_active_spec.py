@@ -155,9 +155,9 @@ def test_cli_compare_json(capsys):
             "compare",
             "m113_active",
             "--json",
-            "--roads",
+            "--road",
             "bump",
-            "--speeds-kmh",
+            "--speed-kmh",
             "10",
             "--controllers",
             "lqr",
@@ -170,16 +170,16 @@ def test_cli_compare_json(capsys):
         ]
     )
     assert rc == 0
-    rows = json.loads(capsys.readouterr().out)
+    rows = json.loads(capsys.readouterr().out)["rows"]
     assert [r["controller"] for r in rows] == ["passive", "lqr"]
-    assert all(np.isfinite(r["absorbed_power"]) for r in rows)
+    assert all(np.isfinite(r["absorbed_power_w"]) for r in rows)
 
 
 def test_cli_compare_bad_road(capsys):
     from tracksusp.cli import main
 
-    assert main(["compare", "--roads", "nosuch", "--quick"]) == 2
-    assert "roads" in capsys.readouterr().err
+    assert main(["compare", "--road", "nosuch", "--quick"]) == 2
+    assert "--road" in capsys.readouterr().err
 
 
 def test_default_actuator_scales_with_the_vehicle():

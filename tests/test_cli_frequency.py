@@ -75,7 +75,7 @@ def test_chart_json_bands_satisfy_the_limit(vehicle, capsys):
             "0.1",
             "--limit-pitch-deg",
             "3",
-            "--wavelengths",
+            "--wavelength",
             "4,5,6",
             "--max-speed-kmh",
             "70",
@@ -84,7 +84,7 @@ def test_chart_json_bands_satisfy_the_limit(vehicle, capsys):
     )
     assert data["road_amplitude_m"] == 0.05
     limit = math.radians(3)
-    for row in data["wavelengths"]:
+    for row in data["rows"]:
         lam = row["wavelength_m"]
         # resonance speed of the pitch mode: f_n·λ in km/h
         assert row["resonance_speeds_kmh"]["pitch"] > 0
@@ -114,15 +114,15 @@ def test_chart_symmetric_resonance_speed_is_paper_frequency(tmp_path, capsys):
     )
     path = tmp_path / "sym.toml"
     path.write_text(text)
-    data = _json(capsys, ["chart", str(path), "--wavelengths", "8", "--json"])
+    data = _json(capsys, ["chart", str(path), "--wavelength", "8", "--json"])
     f_phi = analytic.pitch_natural_frequency(v) / (2 * math.pi)
-    got = data["wavelengths"][0]["resonance_speeds_kmh"]["pitch"]
+    got = data["rows"][0]["resonance_speeds_kmh"]["pitch"]
     assert got == pytest.approx(3.6 * f_phi * 8.0, rel=1e-9)
 
 
 def test_chart_png_and_text(tmp_path, capsys):
     png = tmp_path / "chart.png"
-    assert main(["chart", "--wavelengths", "5,10", "--limit-acc", "2.5", "-o", str(png)]) == 0
+    assert main(["chart", "--wavelength", "5,10", "--limit-acc", "2.5", "-o", str(png)]) == 0
     out = capsys.readouterr().out
     assert "forbidden" in out and "admissible" in out and "pitch" in out
     assert png.read_bytes()[:4] == b"\x89PNG"
@@ -139,7 +139,7 @@ def test_chart_png_and_text(tmp_path, capsys):
         (["chart", "--limit-pitch-deg", "0"], "--limit-pitch-deg"),
         (["chart", "--limit-pitch-deg", "nan"], "--limit-pitch-deg"),
         (["chart", "--height", "-0.1"], "--height"),
-        (["chart", "--wavelengths", "abc"], "--wavelengths"),
+        (["chart", "--wavelength", "abc"], "--wavelength"),
         (["chart", "--max-speed-kmh", "0"], "--max-speed-kmh"),
     ],
 )

@@ -23,7 +23,7 @@ def test_info_json_matches_the_api(capsys, vehicle):
     assert data["decrement"]["damper_coefficient_Ns_per_m"] == pytest.approx(
         analytic.damping_from_decrement(vehicle, 4.0)
     )
-    by_mode = {m["mode"]: m for m in data["coupled_modes"]}
+    by_mode = {m["mode"]: m for m in data["rows"]}
     for m in modes(vehicle):
         assert by_mode[m.name]["damping_ratio"] == pytest.approx(m.damping_ratio)
 

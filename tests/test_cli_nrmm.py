@@ -47,8 +47,9 @@ def test_json_csv_and_plot(terrain, tmp_path, capsys):
     assert d["model"].startswith("nonlinear, rigid wheels, wheel envelope r = 0.305 m")
     assert d["ride_limit_w"] == 6.0 and d["shock_limit_g"] == 2.5
     assert d["speed_range_kmh"] == [2.0, 100.0] and d["tol_kmh"] == 2.0
-    assert d["ride"] == []
-    rows = {r["course"]: r for r in d["shock"]}
+    assert d["command"] == "nrmm" and d["design"] == "m113"
+    assert not [r for r in d["rows"] if r["test"] == "ride"]
+    rows = {r["course"]: r for r in d["rows"] if r["test"] == "shock"}
     assert set(rows["halfround_2in"]) >= {"height_m", "height_in", "height_mm", "status",
                                           "speed_kmh", "speed_min_kmh", "speed_max_kmh", "peak_g"}  # fmt: skip
     # not reached on the 2 in half-round: null speed with the searched range

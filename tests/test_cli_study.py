@@ -56,10 +56,10 @@ def test_sweep_json_and_sine_road(tmp_path, capsys):
         ]
     )
     assert rc == 0
-    rows = json.loads(capsys.readouterr().out)
+    rows = json.loads(capsys.readouterr().out)["rows"]
     assert [r["road_height"] for r in rows] == [0.02, 0.04]
     # the linear model: amplitude proportional to the road height
-    assert rows[1]["pitch_amp"] == pytest.approx(2 * rows[0]["pitch_amp"], rel=1e-12)
+    assert rows[1]["pitch_amp_rad"] == pytest.approx(2 * rows[0]["pitch_amp_rad"], rel=1e-12)
 
 
 @pytest.mark.parametrize(
@@ -132,8 +132,12 @@ def test_ride_speed_table_json_and_chart(tmp_path, capsys):
             "ride-speed",
             "--compare",
             "m113_soft",
-            "--classes",
-            "C,D,E",
+            "--road",
+            "C",
+            "--road",
+            "D",
+            "--road",
+            "E",
             "--criteria",
             "ap=6,aw=0.63",
             "--json",
@@ -148,14 +152,14 @@ def test_ride_speed_table_json_and_chart(tmp_path, capsys):
     assert len(rows) == 2 * 3 * 2
     d = {(r["design"], r["road_class"], r["criterion"]): r for r in rows}
     # rougher roads lower every ride-limited speed
-    assert d[("m113", "E", "6 W")]["speed"] < d[("m113", "D", "6 W")]["speed"]
+    assert d[("m113", "E", "6 W")]["speed_m_s"] < d[("m113", "D", "6 W")]["speed_m_s"]
     assert png.stat().st_size > 1000
-    rc = main(["ride-speed", "--classes", "D"])
+    rc = main(["ride-speed", "--road", "D"])
     assert rc == 0 and "6 W" in capsys.readouterr().out
 
 
 def test_ride_speed_bad_input(capsys):
     assert main(["ride-speed", "--criteria", "foo=3"]) == 2
     assert "criterion" in capsys.readouterr().err
-    assert main(["ride-speed", "--classes", "Z"]) == 2
+    assert main(["ride-speed", "--road", "Z"]) == 2
     assert "road" in capsys.readouterr().err

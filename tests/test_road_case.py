@@ -393,8 +393,8 @@ def test_cli_sweep_accepts_the_grammar(tmp_path, capsys):
     assert main([*argv, "-o", str(out), "--json"]) == 0
     import json
 
-    rows = json.loads(capsys.readouterr().out)
-    by = {r["road"]: r["aw_driver"] for r in rows}
+    rows = json.loads(capsys.readouterr().out)["rows"]
+    by = {r["road"]: r["aw_driver_m_s2"] for r in rows}
     assert set(by) == {"C", "iso:C", "class_d"}
     assert by["C"] == by["iso:C"]  # the same road, one grammar
     assert by["class_d"] > by["C"]
@@ -408,7 +408,7 @@ def test_cli_simulate_accepts_the_grammar(capsys):
 
 
 def test_cli_help_shows_the_grammar(capsys):
-    for command in ("simulate", "sweep"):
+    for command in ("simulate", "sweep", "compare"):
         with pytest.raises(SystemExit):
             main([command, "--help"])
         assert "road specs:" in capsys.readouterr().out

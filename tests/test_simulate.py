@@ -679,7 +679,7 @@ def test_cli_simulate_json_and_errors(capsys, tmp_path):
         ]
     )
     assert rc == 0
-    data = json.loads(capsys.readouterr().out)
+    (data,) = json.loads(capsys.readouterr().out)["rows"]
     assert data["model"] == "nonlinear" and data["speed_kmh"] == pytest.approx(20.0)
     assert 0 < data["pitch_peak_deg"] < 2 and data["liftoff_fraction"] == 0.0
     assert pd.read_csv(csv).shape[0] == 2001

@@ -33,11 +33,23 @@ EPILOG = """examples:
   tracksusp info                          natural frequencies of the bundled M113
   tracksusp info designs/m113_soft.toml --json
   tracksusp report                        the full design report in reports/m113/
+
+one grammar in every command:
+  roads     --road iso:C[,seed=N] | sine:h=H,a=A[,phase=DEG] | bump:h=H | crg:PATH | csv:PATH
+            | flat | a road of the design (see 'tracksusp simulate --help')
+  values    --speed-kmh, --wavelength, --param: 'a', 'a,b,c' or 'start:stop[:count]'
+  --json    one object: {"command", "design", ..., "rows": [...]}, units in key names
+  options are never abbreviated (--speed is not --speed-kmh)
 """
 
 
 class _Parser(argparse.ArgumentParser):
-    """An ArgumentParser whose usage errors are one line and exit code 2."""
+    """An ArgumentParser whose usage errors are one line and exit code 2, and which takes no
+    abbreviations (``--speed 20`` is an error, not ``--speed-kmh 20``)."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs["allow_abbrev"] = False
+        super().__init__(*args, **kwargs)
 
     def error(self, message):  # noqa: D102 (argparse API)
         sys.stderr.write(f"{self.prog}: error: {message}\n")

@@ -21,6 +21,7 @@ from __future__ import annotations
 import dataclasses
 import importlib.resources
 import math
+import os
 import re
 import tomllib
 from dataclasses import dataclass, field
@@ -31,7 +32,7 @@ import numpy as np
 
 from tracksusp.active.spec import ControllerSpec, parse_active_section, parse_controllers_section
 from tracksusp.controller import ActuatorSpec
-from tracksusp.errors import DesignError
+from tracksusp.errors import DesignError, check_memory
 from tracksusp.linear.model import linear_model
 from tracksusp.linear.modes import modes
 from tracksusp.road import RoadCase, parse_roads_section
@@ -601,13 +602,15 @@ def _apply_dampers(dampers: dict, stations: list[Station]) -> list[Station]:
 # ---------------------------------------------------------------------------------------------
 # public entry points
 # ---------------------------------------------------------------------------------------------
-def loads_design(text: str, source: str = "<string>", base_dir: Path | None = None) -> Design:
+def loads_design(
+    text: str | bytes, source: str = "<string>", base_dir: Path | None = None
+) -> Design:
     """Parse a design from TOML text.
 
     Parameters
     ----------
-    text : str
-        The TOML document.
+    text : str or bytes
+        The TOML document (bytes must be UTF-8).
     source : str
         Name used in error messages (usually the file path).
     base_dir : pathlib.Path, optional
@@ -617,7 +620,25 @@ def loads_design(text: str, source: str = "<string>", base_dir: Path | None = No
     -------
     Design
         The validated design.
+
+    Raises
+    ------
+    DesignError
+        Text that is not a string (or UTF-8 bytes), not TOML, has an integer no float can hold,
+        so many stations that the models would not fit in memory
+        (:data:`~tracksusp.errors.MEMORY_CAP_BYTES`), or any wrong field.
     """
+    if isinstance(text, bytes | bytearray):
+        try:
+            text = bytes(text).decode("utf-8")
+        except UnicodeDecodeError:
+            raise DesignError(
+                "design text", _head(text), "UTF-8 TOML text", source=source
+            ) from None
+    if not isinstance(text, str):
+        raise DesignError(
+            "design text", type(text).__name__, "TOML text (str or UTF-8 bytes)", source=source
+        )
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -628,12 +649,63 @@ def loads_design(text: str, source: str = "<string>", base_dir: Path | None = No
         raise DesignError(
             f"line {lineno}" if lineno else "toml", bad, f"valid TOML ({exc})", source=source
         ) from None
+    except ValueError as exc:  # an integer beyond Python's digit limit (4300 digits)
+        raise DesignError(
+            "toml", _head(text), f"numbers a float can hold ({exc})", source=source
+        ) from None
+    _check_document_size(doc, source)
     try:
-        return _from_document(doc, base_dir or Path.cwd(), source)
+        with np.errstate(over="ignore", invalid="ignore"):  # overflow is reported just below
+            return _from_document(doc, base_dir or Path.cwd(), source)
     except DesignError as exc:
         if exc.source is None:
             raise DesignError(exc.field, exc.value, exc.expected, source=source) from None
         raise
+    except (np.linalg.LinAlgError, FloatingPointError, OverflowError) as exc:
+        raise DesignError(
+            "design",
+            source,
+            f"values of physical size (the model's matrices overflowed: {exc})",
+            source=source,
+        ) from None
+
+
+def _head(text) -> str:
+    return repr(text[:40]) + ("..." if len(text) > 40 else "")
+
+
+def _check_document_size(doc: dict, source: str) -> None:
+    """Refuse integers no float holds (a 400-digit number) and a station count whose models
+    would not fit in memory, before anything is built from them."""
+
+    def walk(node, path):
+        if isinstance(node, dict):
+            for k, v in node.items():
+                walk(v, f"{path}.{k}" if path else str(k))
+        elif isinstance(node, list):
+            for i, v in enumerate(node):
+                walk(v, f"{path}[{i}]")
+        elif isinstance(node, int) and not isinstance(node, bool) and abs(node) > _FLOAT_MAX:
+            raise DesignError(
+                path, node, "a number a float can hold (|x| < 1.8e308)", source=source
+            )
+
+    walk(doc, "")
+    stations = (
+        doc.get("vehicle", {}).get("stations") if isinstance(doc.get("vehicle"), dict) else None
+    )
+    if isinstance(stations, list):
+        n = len(stations)
+        states = 6 + 4 * n  # bounce, pitch, roll and their rates; 2 unsprung states per wheel
+        check_memory(
+            "vehicle.stations",
+            f"{n} stations",
+            8.0 * states**2,
+            f"a model of {states} states: {states}² x 8 bytes per matrix",
+        )
+
+
+_FLOAT_MAX = 1.7976931348623157e308
 
 
 #: A design name: safe as a folder name and as a python-control system name.
@@ -734,8 +806,9 @@ def load_design(path: str | Path) -> Design:
 
     Parameters
     ----------
-    path : str or pathlib.Path
+    path : str or os.PathLike
         A TOML design file, or the name of a bundled design (``"m113"``, ``"m113_soft"``...).
+        Design text (str or bytes) goes to :func:`loads_design` instead.
 
     Returns
     -------
@@ -744,8 +817,19 @@ def load_design(path: str | Path) -> Design:
     Raises
     ------
     DesignError
-        If the file is missing or unreadable, or any field is wrong.
+        If ``path`` is not a path (None, a number, bytes), the file is missing or unreadable,
+        or any field is wrong.
     """
+    if isinstance(path, bytes | bytearray):
+        raise DesignError(
+            "design file",
+            _head(path),
+            "a path (str or os.PathLike); design text goes to loads_design",
+        )
+    if not isinstance(path, str | os.PathLike) or not str(path).strip():
+        raise DesignError(
+            "design file", path, "a path (str or os.PathLike) or a bundled design name"
+        )
     p = Path(path)
     if not p.exists() and p.suffix == "" and str(path) in bundled_designs():
         p = design_path(str(path))

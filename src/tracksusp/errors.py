@@ -19,6 +19,7 @@ import numpy as np
 
 __all__ = [
     "AttitudeError",
+    "LiftOffError",
     "DesignError",
     "NumericalError",
     "check_finite",
@@ -26,7 +27,13 @@ __all__ = [
     "check_nonnegative",
     "check_array",
     "check_choice",
+    "check_memory",
+    "MEMORY_CAP_BYTES",
 ]
+
+#: Largest memory (bytes) a request may need by its own estimate (2 GiB): beyond it the request
+#: is refused with a :class:`DesignError` before anything is allocated (:func:`check_memory`).
+MEMORY_CAP_BYTES = 2 * 1024**3
 
 
 class DesignError(ValueError):
@@ -84,8 +91,27 @@ class AttitudeError(NumericalError):
         self.trajectory = trajectory
 
 
+class LiftOffError(NumericalError):
+    """Every road wheel of a simulated vehicle left the ground for longer than allowed: the run
+    is a jump, not a ride, and its ride numbers would mislead.
+
+    ``airborne`` is the longest time (s) all wheels were off the ground together; ``trajectory``
+    holds the run.
+    """
+
+    def __init__(
+        self, message: str, time: float | None = None, airborne: float = 0.0, trajectory=None
+    ):
+        super().__init__(message, time)
+        self.airborne = airborne
+        self.trajectory = trajectory
+
+
 def _short_repr(value: Any, limit: int = 60) -> str:
-    text = repr(value)
+    try:
+        text = repr(value)
+    except ValueError:  # an integer beyond Python's digit limit for str()
+        text = f"<an integer of about {int(value.bit_length() * 0.30103) + 1} digits>"
     if isinstance(value, np.ndarray) and value.size > 6:
         try:
             finite = value[np.isfinite(value)]
@@ -100,7 +126,10 @@ def _short_repr(value: Any, limit: int = 60) -> str:
 def _as_float(field: str, value: Any, expected: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise DesignError(field, value, expected)
-    out = float(value)
+    try:
+        out = float(value)
+    except OverflowError:  # an integer of hundreds of digits
+        raise DesignError(field, value, expected) from None
     if not math.isfinite(out):
         raise DesignError(field, value, expected)
     return out
@@ -169,3 +198,31 @@ def check_choice(field: str, value: Any, choices) -> Any:
 
 def _unit(unit: str) -> str:
     return f" ({unit})" if unit else ""
+
+
+def check_memory(field: str, value: Any, n_bytes: float, what: str) -> None:
+    """Refuse a request whose estimated memory ``n_bytes`` exceeds :data:`MEMORY_CAP_BYTES`.
+
+    Parameters
+    ----------
+    field : str
+        The flag or design field the request comes from (named in the message).
+    value : Any
+        Its value.
+    n_bytes : float
+        The estimate (bytes).
+    what : str
+        How it was estimated (``"1e12 samples x 40 signals x 8 bytes"``), shown in the message.
+
+    Raises
+    ------
+    DesignError
+        When ``n_bytes > MEMORY_CAP_BYTES``.
+    """
+    if n_bytes > MEMORY_CAP_BYTES:
+        raise DesignError(
+            field,
+            value,
+            f"a request that fits in {MEMORY_CAP_BYTES / 1024**3:g} GiB of memory "
+            f"({what} = {n_bytes / 1024**3:.3g} GiB)",
+        )

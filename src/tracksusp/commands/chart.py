@@ -5,11 +5,14 @@ from __future__ import annotations
 import math
 
 from tracksusp.commands._common import (
+    VALUES_HELP,
     add_command,
     add_design_argument,
+    add_removed_flag,
     figure_file,
+    json_document,
     load_vehicle,
-    parse_range,
+    parse_values,
     print_json,
 )
 from tracksusp.errors import DesignError, check_positive
@@ -19,11 +22,16 @@ from tracksusp.linear.charts import avoidance_chart_data, avoidance_chart_maps
 from tracksusp.linear.outputs import output_names
 from tracksusp.plots.frequency import plot_avoidance_chart
 
-EXAMPLES = """  tracksusp chart --height 0.1 --limit-pitch-deg 3 -o chart.png
-  tracksusp chart --height 0.1 --limit-pitch-deg 3 --limit-acc 2.5 --wavelengths 2:40 --max-speed-kmh 70
-  tracksusp chart designs/m113_soft.toml --height 0.15 --wavelengths 5,10,20 --json
+EXAMPLES = (
+    """  tracksusp chart --height 0.1 --limit-pitch-deg 3 -o chart.png
+  tracksusp chart --height 0.1 --limit-pitch-deg 3 --limit-acc 2.5 --wavelength 2:40 --max-speed-kmh 70
+  tracksusp chart designs/m113_soft.toml --height 0.15 --wavelength 5,10,20 --json
   tracksusp chart --model roll+unsprung --height 0.1 --limit-travel 0.8
+
 """
+    + VALUES_HELP
+    + "\n"
+)
 
 
 def register(sub) -> None:
@@ -65,12 +73,13 @@ def register(sub) -> None:
         "stop (worst station; optional)",
     )
     p.add_argument(
-        "--wavelengths",
+        "--wavelength",
         default="2:40",
         metavar="RANGE",
         help="wavelengths in m listed (and spanned by the chart): 'a,b,c' or 'start:stop[:n]' "
         "(default 2:40)",
     )
+    add_removed_flag(p, "--wavelengths", "--wavelength")
     p.add_argument(
         "--max-speed-kmh",
         type=float,
@@ -105,7 +114,7 @@ def run(args) -> int:
     model = as_model(args.model)
     h = check_positive("--height", args.height, "m")
     vmax = check_positive("--max-speed-kmh", args.max_speed_kmh, "km/h") / 3.6
-    lam = parse_range(args.wavelengths, "--wavelengths")
+    lam = parse_values(args.wavelength, "--wavelength")
     limits = {"pitch": math.radians(check_positive("--limit-pitch-deg", args.limit_pitch_deg))}
     names = output_names(vehicle, model)
     if args.limit_acc is not None:
@@ -123,7 +132,9 @@ def run(args) -> int:
     if args.json:
         if args.output:
             data["chart"] = str(args.output)
-        print_json(data)
+        rows = data.pop("wavelengths")
+        data.pop("design", None)
+        print_json(json_document("chart", vehicle.name, rows, **data))
         return 0
     print(
         f"design: {vehicle.name}   model: {model.label}   road h = {h:g} m "

@@ -6,12 +6,18 @@ import math
 from pathlib import Path
 
 from tracksusp.commands._common import (
+    VALUES_HELP,
     add_command,
     add_design_argument,
+    add_removed_flag,
+    check_run_memory,
+    json_document,
     load_design_arg,
-    parse_range,
+    parse_values,
     print_json,
 )
+from tracksusp.commands.simulate import vehicle_wheel_radius
+from tracksusp.errors import DesignError, check_positive
 from tracksusp.fileio import atomic_path
 from tracksusp.plots.active import (
     plot_pitch_acc_history,
@@ -19,19 +25,29 @@ from tracksusp.plots.active import (
     plot_reductions,
     plot_ride_speeds,
 )
+from tracksusp.road import COMPARISON_DRIVE, ROAD_SPEC_HELP, parse_road
 from tracksusp.study.active_speed import active_ride_speeds
 from tracksusp.study.compare import comparison_table, pitch_acc_psd, run_comparison
 
-EXAMPLES = """  tracksusp compare                      the M113 with the default actuators and controllers
+EXAMPLES = (
+    """  tracksusp compare                      the M113 with the default actuators and controllers
   tracksusp compare m113_active --quick   the active-suspension design, short drives
   tracksusp compare m113_active --json > table.json
-  tracksusp compare m113_active --roads class_c,bump --controllers lqr,mpc
-  tracksusp compare m113_active --speeds-kmh 20,40 --figures figs/ --csv table.csv
+  tracksusp compare m113_active --road class_c --road bump --controllers lqr,mpc
+  tracksusp compare m113_active --road iso:D,seed=3 --speed-kmh 30 --quick
+  tracksusp compare m113_active --speed-kmh 20,40 --figures figs/ --csv table.csv
   tracksusp compare m113_active --ride-speed D,E,F   ride-limited speed (6 W) per class
 
 The table has one row per road, speed and controller (SI in --json and --csv; km/h and degrees
 in the printed table). Reductions are against the passive vehicle on the same road and speed.
+A road that is not one of the design's needs --speed-kmh.
+
 """
+    + ROAD_SPEC_HELP
+    + "\n"
+    + VALUES_HELP
+    + "\n"
+)
 
 
 def register(sub) -> None:
@@ -43,14 +59,24 @@ def register(sub) -> None:
         run,
     )
     add_design_argument(p)
-    p.add_argument("--json", action="store_true", help="print the rows as a JSON list")
+    p.add_argument("--json", action="store_true", help="machine-readable output (one object)")
     p.add_argument("--quick", action="store_true", help="short drives (8 s)")
     p.add_argument(
-        "--roads", default=None, metavar="NAMES", help="road cases of the design, comma-separated"
+        "--road",
+        action="append",
+        default=[],
+        metavar="SPEC",
+        help="a design road name or a road spec (see 'road specs' below); repeatable "
+        "(default: the design's comparison roads)",
     )
     p.add_argument(
-        "--speeds-kmh", default=None, metavar="V", help="speeds for every road (km/h): a,b,c"
+        "--speed-kmh",
+        default=None,
+        metavar="VALUES",
+        help="speeds for every road (km/h): 'a,b,c' or 'start:stop[:count]'",
     )
+    add_removed_flag(p, "--speeds-kmh", "--speed-kmh")
+    add_removed_flag(p, "--roads", "--road NAME (repeat it for several roads)")
     p.add_argument(
         "--controllers", default=None, metavar="NAMES", help="controllers of the design, a,b,c"
     )
@@ -73,19 +99,48 @@ def _names(text):
     return None if text is None else [s.strip() for s in text.split(",") if s.strip()]
 
 
+def _roads(specs, design, speeds, duration, quick):
+    """The ``--road`` cases (:func:`tracksusp.road.parse_road`), None for the design's own.
+
+    A random road is made long enough for the fastest drive (``duration``, else the
+    comparison's steady drive, :data:`tracksusp.road.COMPARISON_DRIVE`)."""
+    if not specs:
+        return None
+    vehicle, out = design.vehicle, []
+    drive = duration or (COMPARISON_DRIVE.steady_quick if quick else COMPARISON_DRIVE.steady)
+    for text in specs:
+        case = parse_road(
+            text,
+            design_roads=design.roads,
+            speed=None if speeds is None else float(max(speeds)),
+            duration=drive,
+            vehicle=vehicle,
+            wheel_radius=vehicle_wheel_radius(vehicle),
+        )
+        if not case.speeds and speeds is None:
+            raise DesignError("--speed-kmh", None, f"speeds (km/h) for the road {text!r}")
+        out.append(case)
+    return out
+
+
 def run(args) -> int:
-    design = load_design_arg(args)
     speeds = None
-    if args.speeds_kmh is not None:
-        speeds = parse_range(args.speeds_kmh, "--speeds-kmh") / 3.6
+    if args.speed_kmh is not None:
+        speeds = parse_values(args.speed_kmh, "--speed-kmh") / 3.6
+    duration = None
+    if args.duration is not None:
+        duration = check_positive("--duration", args.duration, "s")
+    design = load_design_arg(args)
+    if duration is not None:
+        check_run_memory("--duration", duration, 2e-3, design.vehicle)
     runs = run_comparison(
         design,
-        roads=_names(args.roads),
+        roads=_roads(args.road, design, speeds, duration, args.quick),
         speeds=speeds,
         controllers=_names(args.controllers),
         model=args.model,
         wheels=args.wheels,
-        duration=args.duration,
+        duration=duration,
         quick=args.quick,
     )
     table = comparison_table(runs)
@@ -106,11 +161,10 @@ def run(args) -> int:
     if args.figures:
         _figures(runs, table, ride, Path(args.figures))
     if args.json:
-        rows = table.to_dict(orient="records")
+        extra = {}
         if ride is not None:
-            print_json({"comparison": rows, "ride_speed": ride.to_dict(orient="records")})
-        else:
-            print_json(rows)
+            extra["ride_speed"] = json_document("compare --ride-speed", design.name, ride)["rows"]
+        print_json(json_document("compare", design.name, table, **extra))
         return 0
     _print_table(design.name, table)
     if ride is not None:

@@ -2,7 +2,13 @@
 
 from __future__ import annotations
 
-from tracksusp.commands._common import add_command, add_design_argument, load_vehicle, print_json
+from tracksusp.commands._common import (
+    add_command,
+    add_design_argument,
+    json_document,
+    load_vehicle,
+    print_json,
+)
 from tracksusp.linear.summary import natural_frequencies_summary
 
 EXAMPLES = """  tracksusp info
@@ -30,7 +36,8 @@ def run(args) -> int:
     vehicle = load_vehicle(args)
     data = natural_frequencies_summary(vehicle, args.decrement)
     if args.json:
-        print_json(data)
+        extra = {k: v for k, v in data.items() if k not in ("design", "coupled_modes")}
+        print_json(json_document("info", vehicle.name, data["coupled_modes"], **extra))
         return 0
     p = data["paper"]
     print(

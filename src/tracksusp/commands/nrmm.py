@@ -9,6 +9,7 @@ from tracksusp.commands._common import (
     add_command,
     add_design_argument,
     figure_file,
+    json_document,
     load_vehicle,
     print_json,
 )
@@ -100,7 +101,11 @@ def run(args) -> int:
         with atomic_path(args.plot) as tmp:
             fig.savefig(tmp, dpi=120)
     if args.json:
-        print_json(result.to_dict())
+        data = result.to_dict()
+        rows = [{"test": "ride", **r} for r in data.pop("ride")]
+        rows += [{"test": "shock", **r} for r in data.pop("shock")]
+        data.pop("vehicle", None)
+        print_json(json_document("nrmm", result.vehicle, rows, **data))
         return 0
     lo, hi = result.speed_range_kmh
     print(f"{result.vehicle}: NRMM tests ({result.model})")

@@ -6,25 +6,32 @@ import csv
 import io
 
 from tracksusp.commands._common import (
+    VALUES_HELP,
     add_command,
     add_design_argument,
     figure_file,
+    json_document,
     load_vehicle,
-    parse_range,
+    parse_values,
     print_json,
 )
-from tracksusp.errors import check_positive
+from tracksusp.errors import check_memory, check_positive
 from tracksusp.fileio import atomic_path, atomic_write_text
 from tracksusp.linear.cases import as_model
 from tracksusp.linear.transmissibility import response_table, speed_sweep, transmissibility
 from tracksusp.plots.frequency import plot_transmissibility
 
-EXAMPLES = """  tracksusp response --speed-kmh 20 --wavelength 2:40
+EXAMPLES = (
+    """  tracksusp response --speed-kmh 20 --wavelength 2:40
   tracksusp response --speed-kmh 10,30,50 --wavelength 2:40:200 --plot pitch.png
   tracksusp response --speed-kmh 5:70 --wavelength 6 --output acc_driver --height 0.1 --json
   tracksusp response designs/m113_soft.toml --output defl[3] --csv defl3.csv
   tracksusp response --model roll+unsprung+anti --output roll --speed-kmh 30 --wavelength 3:20
+
 """
+    + VALUES_HELP
+    + "\n"
+)
 
 
 def register(sub) -> None:
@@ -79,6 +86,11 @@ def register(sub) -> None:
     )
 
 
+#: Memory (bytes) one row of the response table holds (a dict of ~10 numbers and its share
+#: of the complex response over the stations), generously.
+_ROW_BYTES = 2048
+
+
 def _csv_text(table) -> str:
     buf = io.StringIO()
     rows = table["rows"]
@@ -90,13 +102,21 @@ def _csv_text(table) -> str:
 
 def run(args) -> int:
     vehicle = load_vehicle(args)
-    speeds = parse_range(args.speed_kmh, "--speed-kmh")
-    lam = parse_range(args.wavelength, "--wavelength")
+    speeds = parse_values(args.speed_kmh, "--speed-kmh")
+    lam = parse_values(args.wavelength, "--wavelength")
+    cells = len(speeds) * len(lam)
+    check_memory(
+        "--speed-kmh x --wavelength",
+        f"{len(speeds):,} x {len(lam):,}",
+        cells * _ROW_BYTES,
+        f"{cells:,} rows x {_ROW_BYTES} bytes",
+    )
     model = as_model(args.model)
     height = None if args.height is None else check_positive("--height", args.height, "m")
     table = response_table(vehicle, speeds, lam, args.output, model, height)
     if args.json:
-        print_json(table)
+        extra = {k: v for k, v in table.items() if k not in ("rows", "design")}
+        print_json(json_document("response", vehicle.name, table["rows"], **extra))
         return 0
     if args.csv:
         atomic_write_text(args.csv, _csv_text(table))

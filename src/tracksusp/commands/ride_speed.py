@@ -7,20 +7,28 @@ import math
 from tracksusp.commands._common import (
     add_command,
     add_design_argument,
+    add_removed_flag,
     figure_file,
+    json_document,
     load_design_arg,
     print_json,
 )
+from tracksusp.commands.simulate import vehicle_wheel_radius
 from tracksusp.design import load_design
 from tracksusp.errors import DesignError
 from tracksusp.fileio import atomic_path
 from tracksusp.plots.study import plot_ride_speed
+from tracksusp.road import parse_road
 from tracksusp.study import Criterion, ride_speed_table, time_domain_evaluator, write_csv
 
 EXAMPLES = """  tracksusp ride-speed
   tracksusp ride-speed --compare m113_soft m113_stiff m113_all_dampers --plot ride_speed.png
-  tracksusp ride-speed --classes C,D,E --criteria ap=6,aw=0.63 --json
+  tracksusp ride-speed --road C --road D --road iso:E --criteria ap=6,aw=0.63 --json
   tracksusp ride-speed --verify          (check the first 6 W speed by a time simulation)
+
+--road takes the road spec of every command; here it must be an ISO 8608 road (iso:C, the
+shorthand C, or a design road of that kind), without seed=/length=: the frequency-domain route
+uses the road's PSD, not a realisation.
 """
 
 
@@ -40,7 +48,14 @@ def register(sub) -> None:
         metavar="DESIGN",
         help="more designs for the table and chart",
     )
-    p.add_argument("--classes", default=None, help="ISO 8608 classes, e.g. B,C,D,E (default: A..H)")
+    p.add_argument(
+        "--road",
+        action="append",
+        default=[],
+        metavar="SPEC",
+        help="an ISO 8608 road: iso:C, C or a design road; repeatable (default: classes A..H)",
+    )
+    add_removed_flag(p, "--classes", "--road C --road D ... (one --road per class)")
     p.add_argument(
         "--criteria",
         default="ap=6,aw=0.315,aw=0.63,aw=1.0",
@@ -74,8 +89,11 @@ def run(args) -> int:
     for d in args.compare:
         v = load_design(d).vehicle
         designs[v.name if v.name not in designs else d] = v
-    classes = args.classes.split(",") if args.classes else settings.get("classes", list("ABCDEFGH"))
-    classes = [c.strip().upper() for c in classes if c.strip()]
+    if args.road:
+        classes = [_spectral_road(text, design) for text in args.road]
+    else:
+        classes = settings.get("classes", list("ABCDEFGH"))
+        classes = [c.strip().upper() for c in classes if c.strip()]
     criteria = [Criterion.parse(c) for c in args.criteria.split(",") if c.strip()]
     if not criteria:
         raise DesignError("--criteria", args.criteria, "one or more limits such as ap=6,aw=0.63")
@@ -86,8 +104,8 @@ def run(args) -> int:
     else:
         vmax = settings.get("max_speed", 30.0)
     table = ride_speed_table(designs, classes, criteria, speed_range=(0.5, vmax))
-    out = {"speed_range_kmh": [1.8, 3.6 * vmax], "rows": table.to_dict("records")}
     # rows: speed and speed_kmh null unless status == "found" (then see speed_min/max_kmh)
+    out = json_document("ride-speed", vehicle.name, table, speed_range_kmh=[1.8, 3.6 * vmax])
     if args.verify:
         out["verify"] = _verify(designs, table)
     if args.csv:
@@ -128,6 +146,26 @@ def run(args) -> int:
                 f"(frequency route {v['absorbed_power_frequency']:.2f} W)"
             )
     return 0
+
+
+_REALISATION = ("seed=", "length=")
+
+
+def _spectral_road(text: str, design):
+    """The road case of one ``--road`` (:func:`tracksusp.road.parse_road`): an ISO 8608 road."""
+    vehicle = design.vehicle
+    case = parse_road(
+        text, design_roads=design.roads, vehicle=vehicle, wheel_radius=vehicle_wheel_radius(vehicle)
+    )
+    if not case.is_spectral:
+        raise DesignError(
+            "--road", text, "an ISO 8608 road (iso:C, C or a design road of that kind)"
+        )
+    if text.strip() not in design.roads and any(k in text for k in _REALISATION):
+        raise DesignError(
+            "--road", text, "no seed=/length=: the frequency-domain route uses the road's PSD"
+        )
+    return case
 
 
 def _verify(designs, table) -> dict | None:

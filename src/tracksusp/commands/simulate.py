@@ -10,12 +10,15 @@ import numpy as np
 from tracksusp.commands._common import (
     add_command,
     add_design_argument,
+    check_run_memory,
     figure_file,
+    json_document,
     load_design_arg,
+    parse_one,
     print_json,
 )
 from tracksusp.design import Design, as_design
-from tracksusp.errors import check_positive
+from tracksusp.errors import LiftOffError, check_finite, check_positive
 from tracksusp.fileio import atomic_path
 from tracksusp.plots.time import plot_trajectory
 from tracksusp.road import ROAD_SPEC_HELP, RoadCase, parse_road
@@ -28,6 +31,11 @@ EXAMPLES = (
   tracksusp simulate --road bump:h=0.15 --speed-kmh 20 --duration 5 --model nonlinear \\
       --wheels unsprung --csv bump.csv
   tracksusp simulate --road flat --phi0-deg 3 --duration 4 --model nonlinear
+  tracksusp simulate --road crg:../shared/terrain/halfround_8in.crg --speed-kmh 30 --duration 8 \\
+      --model nonlinear --wheels unsprung
+
+A run whose hull pitches or rolls beyond ±45°, or whose road wheels all leave the ground for
+longer than 0.2 s, is reported as a numerical failure (exit 3), not as numbers.
 
 """
     + ROAD_SPEC_HELP
@@ -52,10 +60,9 @@ def register(sub) -> None:
     )
     p.add_argument(
         "--speed-kmh",
-        type=float,
         default=None,
         metavar="V",
-        help="speed in km/h (default: the road case's first speed, else 20)",
+        help="speed in km/h, one value (default: the road case's first speed, else 20)",
     )
     p.add_argument("--duration", type=float, default=10.0, metavar="T", help="s (default 10)")
     p.add_argument(
@@ -76,6 +83,37 @@ def register(sub) -> None:
         help="write pitch/bounce/driver figure",
     )
     p.add_argument("--json", action="store_true", help="machine-readable summary")
+
+
+#: Longest time (s) every road wheel may be off the ground at once. Beyond it the run is a
+#: jump, not a ride: after 0.2 s of free flight the hull lands at g·t/2 ≈ 1 m/s from
+#: g·t²/8 ≈ 5 cm, and its ride numbers would describe the landing, not the road.
+MAX_AIRBORNE_S = 0.2
+
+
+def check_ground_contact(traj, max_airborne: float = MAX_AIRBORNE_S):
+    """Return ``traj``, or raise :class:`~tracksusp.errors.LiftOffError` when every road wheel
+    was off the ground (its ``lift_off[...]`` signal set) for longer than ``max_airborne``
+    seconds at a stretch. A run without lift-off signals (the linear model) passes."""
+    names = traj.names_like("lift_off")
+    if not names or traj.t.size < 2:
+        return traj
+    up = np.all(traj.stack("lift_off") > 0.5, axis=1)
+    if not up.any():
+        return traj
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], up.astype(np.int8), [0]))))
+    starts, ends = edges[::2], edges[1::2]
+    k = int(np.argmax(ends - starts))
+    airborne = float((ends[k] - starts[k]) * traj.dt)
+    if airborne > max_airborne:
+        raise LiftOffError(
+            f"every road wheel left the ground for {airborne:.3g} s (longer than "
+            f"{max_airborne:g} s): the vehicle jumped; slower, or a smaller obstacle",
+            time=float(traj.t[starts[k]]),
+            airborne=airborne,
+            trajectory=traj,
+        )
+    return traj
 
 
 #: Road-wheel radius (m) a ``bump:`` spec assumes when the vehicle has none: the M113's (Chrono).
@@ -146,10 +184,14 @@ def summary(traj) -> dict:
 
 
 def run(args) -> int:
+    duration = check_positive("--duration", args.duration, "s")
+    dt = check_positive("--dt", args.dt, "s")
+    speed = None if args.speed_kmh is None else parse_one(args.speed_kmh, "--speed-kmh") / 3.6
+    if args.phi0_deg is not None:
+        check_finite("--phi0-deg", args.phi0_deg, "degrees")
     design = load_design_arg(args)
     vehicle = design.vehicle
-    duration = check_positive("--duration", args.duration, "s")
-    speed = None if args.speed_kmh is None else check_positive("--speed-kmh", args.speed_kmh) / 3.6
+    check_run_memory("--duration", duration, dt, vehicle)
     case = road_case(args.road, design, speed, duration)
     road, speed, name = case.road, case.speeds[0], case.name
     dofs = ("bounce", "pitch", "roll") if args.roll else ("bounce", "pitch")
@@ -161,9 +203,10 @@ def run(args) -> int:
         args.model,
         dofs=dofs,
         wheels=args.wheels,
-        dt=args.dt,
+        dt=dt,
         phi0=None if args.phi0_deg is None else math.radians(args.phi0_deg),
     )
+    check_ground_contact(traj)
     traj.meta["road"] = name
     if args.csv:
         traj.to_csv(args.csv)
@@ -173,7 +216,8 @@ def run(args) -> int:
             fig.savefig(tmp, dpi=120)
     data = summary(traj)
     if args.json:
-        print_json(data)
+        extra = {k: v for k, v in (("csv", args.csv), ("plot", args.plot)) if v}
+        print_json(json_document("simulate", design.name, [data], **extra))
         return 0
     print(
         f"{vehicle.name}: {data['model']} model, {data['speed_kmh']:.1f} km/h, {name}, "

@@ -2,24 +2,29 @@
 
 from __future__ import annotations
 
+import dataclasses
 import re
 import sys
 
 from tracksusp.commands._common import (
+    VALUES_HELP,
     add_command,
     add_design_argument,
+    check_run_memory,
     figure_file,
+    json_document,
     load_design_arg,
-    parse_range,
+    parse_values,
     print_json,
 )
 from tracksusp.commands.simulate import vehicle_wheel_radius
 from tracksusp.design import Design
-from tracksusp.errors import DesignError
+from tracksusp.errors import DesignError, NumericalError, check_memory
 from tracksusp.fileio import atomic_path
 from tracksusp.plots.study import plot_sweep
 from tracksusp.road import ROAD_SPEC_HELP, parse_road
-from tracksusp.study import SweepInterrupted, sweep
+from tracksusp.study import SweepInterrupted, evaluate_case, sweep, sweep_cases
+from tracksusp.study.cases import select_metrics
 from tracksusp.study.parameters import parameter
 
 EXAMPLES = (
@@ -34,7 +39,9 @@ EXAMPLES = (
 
 """
     + ROAD_SPEC_HELP
-    + "  (random roads are drawn per case: no seed=/length= here)\n"
+    + "  (random roads are drawn per case: no seed=/length= here)\n\n"
+    + VALUES_HELP
+    + "\n"
 )
 
 
@@ -65,7 +72,10 @@ def register(sub) -> None:
         "sine:h=0.05,a=5, bump:h=0.15, csv:PATH, flat); repeatable",
     )
     p.add_argument(
-        "--metrics", default=None, help="comma-separated metric names or globs (default: all)"
+        "--metrics",
+        default=None,
+        help="comma-separated metric names or globs (default: all); a name or glob that "
+        "matches no metric of the sweep is refused, listing the valid ones",
     )
     p.add_argument("--domain", choices=("frequency", "time"), default="frequency")
     p.add_argument(
@@ -123,7 +133,7 @@ def _parse_param(text: str, modifiers=None):
     if not spec:
         raise DesignError(f"--param {name}", spec, "one or more values")
     if p.numeric:
-        return name, [float(v) for v in parse_range(spec, f"--param {name}", positive=False)]
+        return name, [float(v) for v in parse_values(spec, f"--param {name}", positive=False)]
     return name, [v.strip() for v in spec.split(",") if v.strip()]
 
 
@@ -174,7 +184,7 @@ def run(args) -> int:
         name, values = _parse_param(text)
         params[name] = values
     if args.speed_kmh is not None:
-        speeds = parse_range(args.speed_kmh, "--speed-kmh") / 3.6
+        speeds = parse_values(args.speed_kmh, "--speed-kmh") / 3.6
     elif "speeds" in settings:
         speeds = settings["speeds"]
     else:
@@ -188,6 +198,9 @@ def run(args) -> int:
         if args.metrics
         else settings.get("metrics")
     )
+    _check_size(params, speeds, roads, args, vehicle)
+    if metrics:
+        _check_metrics(design, params, speeds, roads, metrics, args)
     progress = "auto" if args.progress is None else args.progress
     try:
         df = sweep(
@@ -217,7 +230,9 @@ def run(args) -> int:
         _plot(df, params, metrics, args.plot)
     n_err = int(df["error"].notna().sum()) if "error" in df else 0
     if args.json:
-        print_json(df.to_dict("records"))
+        print_json(
+            json_document("sweep", design.name, df, output=str(args.output), failed_cases=n_err)
+        )
     else:
         print(
             f"{len(df)} cases -> {args.output}"
@@ -228,6 +243,53 @@ def run(args) -> int:
         if len(df) > 20:
             print(f"... {len(df) - 20} more rows in {args.output}")
     return 0
+
+
+#: Memory (bytes) one sweep case holds while the sweep runs: its values, its row of metrics
+#: (~40 numbers per station) and its bookkeeping, generously.
+_CASE_BYTES = 16_384
+
+#: Output step (s) of a time-domain sweep case (:func:`tracksusp.sim.simulate`'s default).
+_SWEEP_DT = 1e-3
+
+
+def _check_size(params, speeds, roads, args, vehicle) -> None:
+    """Refuse, from the axis lengths and before any case is built, a sweep whose cases or whose
+    time-domain drives would not fit in memory."""
+    n = len(speeds) * max(1, len(roads or {}))
+    for values in params.values():
+        n *= max(1, len(values))
+    flag = "--param x --speed-kmh x --road"
+    check_memory(flag, f"{n:,} cases", float(n) * _CASE_BYTES, f"{n:,} cases x {_CASE_BYTES} bytes")
+    if args.domain == "time":
+        check_run_memory("--duration", args.duration, _SWEEP_DT, vehicle)
+
+
+def _check_metrics(design, params, speeds, roads, metrics, args) -> None:
+    """Refuse ``--metrics`` names or globs that match none of the sweep's metrics, listing the
+    valid names: they are those of the first case, computed here (frequency domain: at once;
+    time domain: a drive of at most 2 s, sine amplitudes over two periods)."""
+    ctx, cases = sweep_cases(
+        design, params, speeds=speeds, roads=roads, domain=args.domain, model=args.model,
+        duration=args.duration, settle=args.settle, seed=args.seed, seed_by=args.seed_by,
+    )  # fmt: skip
+    first = cases[0]
+    if args.domain == "time":
+        road = ctx.roads.get(first.values.get("road")) if ctx.roads else None
+        period = (
+            road.wavelength / first.values["speed"] if road is not None and road.is_sine else 0.0
+        )
+        probe = min(ctx.duration, max(2.0, 2.5 * period))
+        ctx = dataclasses.replace(ctx, duration=probe, settle=min(ctx.settle, 0.2 * probe))
+    try:
+        names = [k for k in evaluate_case(ctx, first) if k != "error"]
+    except NumericalError:
+        return  # the first case fails: the sweep records it; nothing to check against
+    bad = [m for m in metrics if not select_metrics(dict.fromkeys(names), [m])]
+    if bad:
+        raise DesignError(
+            "--metrics", ",".join(bad), "metric names or globs of this sweep: " + ", ".join(names)
+        )
 
 
 def _plot(df, params, metrics, path):

@@ -1,8 +1,12 @@
 """The one road spec grammar: ``--road`` text → :class:`~tracksusp.road.RoadCase`.
 
 Part of :mod:`tracksusp.road` (see its docstring for the conventions). Every CLI command that
-takes a road (``tracksusp simulate --road``, ``tracksusp sweep --road``) parses it here, with
-:func:`parse_road`; :data:`ROAD_SPEC_HELP` is the grammar's help text they share.
+takes a road (``tracksusp simulate``, ``sweep``, ``compare`` and ``ride-speed --road``) parses
+it here, with :func:`parse_road`; :data:`ROAD_SPEC_HELP` is the grammar's help text they share.
+
+Old forms: the bare class letter ``C`` is kept as shorthand for ``iso:C`` (unambiguous: a
+design road of that name wins, as every design road does); ``sine:H:A`` and ``iso:C:SEED`` are
+refused with the new form in the message.
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ import numpy as np
 
 from tracksusp.errors import DesignError
 from tracksusp.road.case import RoadCase
+from tracksusp.road.crg import CrgRoad
 from tracksusp.road.iso8608 import ISO8608_BAND, ISO8608_CLASSES, Iso8608Road
 from tracksusp.road.measured import MeasuredProfile
 from tracksusp.road.obstacles import HalfRound
@@ -31,13 +36,14 @@ ROAD_SPEC_FORMS = (
         "iso:CLASS[,seed=N][,length=L]",
         "ISO 8608 random road, class A..H (seed 1; length: the drive's)",
     ),
-    ("A .. H", "shorthand for iso:A .. iso:H"),
+    ("A .. H", "shorthand for iso:A .. iso:H (a design road of that name wins)"),
     ("sine:h=H,a=A[,phase=DEG]", "sine road: full height H, wavelength A (m), phase (deg)"),
     (
         "bump:h=H[,x=X][,wheel=RW]",
         "half-round, height = radius H, at X m (10); road wheel radius RW (the vehicle's)",
     ),
     ("csv:PATH", "measured profile: two columns x, height, units in the header"),
+    ("crg:PATH", "OpenCRG road (.crg): its centre long section"),
     ("flat", "flat road"),
 )
 
@@ -46,7 +52,7 @@ ROAD_SPEC_HELP = "road specs:\n" + "".join(
     f"  {form}\n      {meaning}\n" for form, meaning in ROAD_SPEC_FORMS
 )
 
-_SHORT = "NAME, iso:C[,seed=N][,length=L], A..H, sine:h=H,a=A[,phase=DEG], bump:h=H[,x=X][,wheel=RW], csv:PATH or flat"
+_SHORT = "NAME, iso:C[,seed=N][,length=L], A..H, sine:h=H,a=A[,phase=DEG], bump:h=H[,x=X][,wheel=RW], csv:PATH, crg:PATH or flat"
 
 # kind -> (required keys, optional keys)
 _KEYS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
@@ -118,7 +124,8 @@ def parse_road(
     spec : str
         ``NAME`` (a design road case), ``iso:C[,seed=N][,length=L]``, a bare class letter
         ``A``..``H`` (= ``iso:X``), ``sine:h=H,a=A[,phase=DEG]``, ``bump:h=H[,x=X][,wheel=RW]``
-        (``r=`` for ``h=``), ``csv:PATH`` or ``flat``. Keys are case-sensitive; class letters
+        (``r=`` for ``h=``), ``csv:PATH``, ``crg:PATH`` (an OpenCRG file's centre section) or
+        ``flat``. Keys are case-sensitive; class letters
         and the road type are not.
     design_roads : mapping of str to RoadCase, optional
         The design's ``[roads]`` cases; a name found here wins over every other reading.
@@ -147,7 +154,7 @@ def parse_road(
     DesignError
         Naming ``flag`` and the spec: unknown form or key, a missing key, ``iso:`` without a
         class, a non-integer seed, a non-finite or malformed number, the old sweep form
-        ``sine:H:A``, a missing CSV file.
+        ``sine:H:A`` or ``iso:C:SEED``, a missing or unreadable CSV or CRG file.
     """
     if not isinstance(spec, str) or not spec.strip():
         raise _fail(flag, spec, f"a road spec: {_SHORT}")
@@ -165,6 +172,8 @@ def parse_road(
         return RoadCase(text, Flat(), speeds)
     if kind == "csv" and colon:
         return _csv(flag, text, rest.strip(), speeds)
+    if kind == "crg" and colon:
+        return _crg(flag, text, rest.strip(), speeds)
     if kind == "sine" and colon:
         parts = rest.split(",")
         if "=" not in rest:
@@ -184,6 +193,10 @@ def parse_road(
         if not cls or "=" in cls:
             raise _fail(flag, text, f"a class letter after 'iso:' ({_form('iso')})")
         if cls.upper() not in ISO8608_CLASSES:
+            old = cls.split(":")
+            if len(old) == 2 and old[0].upper() in ISO8608_CLASSES:
+                raise _fail(flag, text, f"iso:{old[0].upper()},seed={old[1]} (the form "
+                            f"iso:C:SEED is gone; {_form('iso')})")  # fmt: skip
             raise _fail(flag, text, f"an ISO 8608 class A..H after 'iso:' (got {cls!r})")
         a = _pairs(flag, text, "iso", more.split(",")) if comma else {}
         return _iso(flag, text, cls.upper(), a, speed, duration, vehicle, speeds)
@@ -246,4 +259,21 @@ def _csv(flag: str, text: str, path: str, speeds) -> RoadCase:
         road = MeasuredProfile.from_csv(p)
     except DesignError as exc:
         raise _fail(flag, text, f"a readable profile: {exc}") from None
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        raise _fail(flag, text, f"a readable two-column CSV profile ({exc})") from None
+    return RoadCase(text, road, speeds)
+
+
+def _crg(flag: str, text: str, path: str, speeds) -> RoadCase:
+    if not path:
+        raise _fail(flag, text, "crg:PATH (an OpenCRG .crg file)")
+    p = Path(path)
+    if not p.is_file():
+        raise _fail(flag, text, f"an existing OpenCRG file after 'crg:' (looked for {p.resolve()})")
+    try:
+        road = CrgRoad(p)
+    except DesignError as exc:
+        raise _fail(flag, text, f"a readable OpenCRG file: {exc}") from None
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        raise _fail(flag, text, f"a readable OpenCRG file ({exc})") from None
     return RoadCase(text, road, speeds)
