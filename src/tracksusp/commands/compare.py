@@ -123,6 +123,19 @@ def _roads(specs, design, speeds, duration, quick):
     return out
 
 
+def _classes(text):
+    """The ISO 8608 classes of ``--ride-speed`` (checked before anything is computed)."""
+    if text is None:
+        return None
+    out = []
+    for c in _names(text) or [""]:
+        case = parse_road(c, flag="--ride-speed")
+        if not case.is_spectral or ":" in c:
+            raise DesignError("--ride-speed", text, "ISO 8608 class letters A..H, e.g. D,E,F")
+        out.append(c.upper())
+    return out
+
+
 def run(args) -> int:
     speeds = None
     if args.speed_kmh is not None:
@@ -133,6 +146,7 @@ def run(args) -> int:
     design = load_design_arg(args)
     if duration is not None:
         check_run_memory("--duration", duration, 2e-3, design.vehicle)
+    classes = _classes(args.ride_speed)
     runs = run_comparison(
         design,
         roads=_roads(args.road, design, speeds, duration, args.quick),
@@ -149,7 +163,7 @@ def run(args) -> int:
         ctrl = [c for c in (_names(args.controllers) or ["lqr", "mpc"]) if c != "passive"]
         ride = active_ride_speeds(
             design,
-            _names(args.ride_speed),
+            classes,
             ctrl,
             model=args.model,
             wheels=args.wheels,

@@ -193,16 +193,23 @@ def run(args) -> int:
         )
     road_args = args.road or settings.get("roads", [])
     roads = dict(_parse_road(r, design) for r in road_args) or None
+    if args.domain == "frequency":
+        for name, case in (roads or {}).items():
+            if hasattr(case, "is_sine") and not (case.is_sine or case.is_spectral):
+                raise DesignError(
+                    "--road", name, "a sine or ISO 8608 road with --domain frequency "
+                    "(obstacles and measured roads need --domain time)",
+                )  # fmt: skip
     metrics = (
         [m.strip() for m in args.metrics.split(",") if m.strip()]
         if args.metrics
         else settings.get("metrics")
     )
     _check_size(params, speeds, roads, args, vehicle)
-    if metrics:
-        _check_metrics(design, params, speeds, roads, metrics, args)
     progress = "auto" if args.progress is None else args.progress
     try:
+        if metrics:
+            _check_metrics(design, params, speeds, roads, metrics, args)
         df = sweep(
             vehicle,
             params,
@@ -220,6 +227,11 @@ def run(args) -> int:
             progress=progress,
             **_workers(args),
         )
+    except DesignError as exc:  # the library names its arguments; say which flag
+        flag = _FLAGS.get(exc.field)
+        if flag is None:
+            raise
+        raise DesignError(flag, exc.value, exc.expected) from None
     except SweepInterrupted as exc:
         sys.stderr.write(
             f"tracksusp sweep: interrupted: {len(exc.results)} of {exc.total} cases kept in "
@@ -244,6 +256,17 @@ def run(args) -> int:
             print(f"... {len(df) - 20} more rows in {args.output}")
     return 0
 
+
+#: Flags of the sweep() arguments a DesignError may name.
+_FLAGS = {
+    "duration": "--duration",
+    "settle": "--settle",
+    "seed": "--seed",
+    "metrics": "--metrics",
+    "out": "--output",
+    "domain": "--domain",
+    "model": "--model",
+}
 
 #: Memory (bytes) one sweep case holds while the sweep runs: its values, its row of metrics
 #: (~40 numbers per station) and its bookkeeping, generously.
