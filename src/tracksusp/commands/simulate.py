@@ -31,7 +31,7 @@ EXAMPLES = (
   tracksusp simulate --road bump:h=0.15 --speed-kmh 20 --duration 5 --model nonlinear \\
       --wheels unsprung --csv bump.csv
   tracksusp simulate --road flat --phi0-deg 3 --duration 4 --model nonlinear
-  tracksusp simulate --road crg:../shared/terrain/halfround_8in.crg --speed-kmh 30 --duration 8 \\
+  tracksusp simulate --road crg:../shared/terrain/halfround_8in.crg --speed-kmh 10 --duration 20 \\
       --model nonlinear --wheels unsprung
 
 A run whose hull pitches or rolls beyond ±45°, or whose road wheels all leave the ground for
