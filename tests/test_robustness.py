@@ -452,8 +452,12 @@ def test_report_section_shows_the_api_worst_case(design, monkeypatch):
     shown = ctx.metrics["robustness"]["worst_pitch_acc_ratio"]
     assert shown == dict(zip(worst["controller"], worst["worst"], strict=True))
     assert set(shown) == set(design.controllers) | {"passive"}
-    (table,) = [b for b in s.blocks if isinstance(b, Table)]
+    (table,) = [b for b in s.blocks if isinstance(b, Table) and b.name == "robustness_worst_case"]
     assert list(table.frame["controller"]) == list(worst["controller"])
+    # the margins table: every linear controller's weakest loop, each closed loop stable
+    (margins,) = [b for b in s.blocks if isinstance(b, Table) and b.name == "robustness_margins"]
+    assert set(margins.frame["closed loop"]) == {"stable"}
+    assert set(margins.frame["controller"]) == set(design.controllers) - {"passive"}
 
 
 def test_cli(design, capsys, tmp_path):
@@ -465,7 +469,7 @@ def test_cli(design, capsys, tmp_path):
     assert main(args + ["--csv", str(out), "--workers", "1"]) == 0
     doc = json.loads(capsys.readouterr().out, parse_constant=pytest.fail)  # no NaN in JSON
     n = grid_size(design, QUICK_GRID, ["passive"])
-    assert set(doc) == {"design", "rows", "worst_case"} and len(doc["rows"]) == n
+    assert set(doc) == {"command", "design", "rows", "worst_case"} and len(doc["rows"]) == n
     assert len(pd.read_csv(out)) == n
 
 

@@ -70,7 +70,7 @@ def test_compare_quick_six_wheel_default_actuators(six_wheel, tmp_path):
     passive on the sine road at 30 km/h (more absorbed power) and that row carries a warning,
     printed below the table, while on class D it helps and is not flagged."""
     csv = tmp_path / "table.csv"
-    r = cli("compare", six_wheel, "--quick", "--roads", "sine_8m,class_d", "--controllers", "lqr,lqg,mpc",
+    r = cli("compare", six_wheel, "--quick", "--road", "sine_8m", "--road", "class_d", "--controllers", "lqr,lqg,mpc",
             "--csv", csv)  # fmt: skip
     assert r.returncode == 0, r.stderr
     t = pd.read_csv(csv, keep_default_na=False, na_values=[""])
@@ -102,7 +102,7 @@ def test_ride_speed_six_wheel(six_wheel):
     """``ride-speed --json`` on the 6-wheel design: exit 0; every speed is inside the searched
     range, or null with status ``not_reached`` (class A: too smooth for 6 W below the top
     speed); the 6 W speed falls as the road gets rougher."""
-    r = cli("ride-speed", six_wheel, "--classes", "A,D,F", "--json")
+    r = cli("ride-speed", six_wheel, "--road", "A", "--road", "D", "--road", "F", "--json")
     assert r.returncode == 0, r.stderr
     rows = json.loads(r.stdout)["rows"]
     assert rows

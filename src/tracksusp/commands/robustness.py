@@ -12,10 +12,13 @@ from pathlib import Path
 from tracksusp.commands._common import (
     add_command,
     add_design_argument,
+    add_removed_flag,
     figure_file,
+    json_document,
     load_design_arg,
     parse_range,
     print_json,
+    unit_keys,
 )
 from tracksusp.errors import DesignError
 from tracksusp.fileio import atomic_path
@@ -62,7 +65,14 @@ def register(sub) -> None:
     p.add_argument(
         "--controllers", default=None, metavar="NAMES", help="controllers of the design, a,b,c"
     )
-    p.add_argument("--roads", default=None, metavar="NAMES", help="road cases of the design, a,b")
+    p.add_argument(
+        "--road",
+        action="append",
+        default=[],
+        metavar="NAME",
+        help="a road case of the design; repeatable (default: the comparison's roads)",
+    )
+    add_removed_flag(p, "--roads", "--road NAME (repeat it for several roads)")
     p.add_argument(
         "--speed-kmh", default=None, metavar="V", help="speeds for every road (km/h): a,b,c"
     )
@@ -98,8 +108,13 @@ def run(args) -> int:
         changes["speeds"] = tuple(
             float(v) for v in parse_range(args.speed_kmh, "--speed-kmh") / 3.6
         )
-    if args.roads is not None:
-        changes["roads"] = _names(args.roads)
+    if args.road:
+        unknown = [r for r in args.road if r not in design.roads]
+        if unknown:
+            raise DesignError(
+                "--road", unknown[0], "a road of the design: " + ", ".join(design.roads)
+            )
+        changes["roads"] = tuple(dict.fromkeys(args.road))
     if args.load_cases is not None:
         changes["load_cases"] = _names(args.load_cases)
     if changes:
@@ -131,11 +146,12 @@ def run(args) -> int:
                 plot_axis_effects(effects).savefig(tmp, dpi=110, format=path.suffix[1:])
     if args.json:
         print_json(
-            {
-                "design": design.name,
-                "rows": table.to_dict(orient="records"),
-                "worst_case": worst.to_dict(orient="records"),
-            }
+            json_document(
+                "robustness",
+                design.name,
+                table,
+                worst_case=[unit_keys(r) for r in worst.to_dict(orient="records")],
+            )
         )
         return 0
     _print(design.name, table, worst)
