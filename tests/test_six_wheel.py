@@ -119,12 +119,6 @@ def test_ride_speed_six_wheel(six_wheel):
     assert six["F"]["speed_kmh"] < six["D"]["speed_kmh"]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="report --quick exits 3 in the fidelity section: its bare half-round "
-    "(wheel_radius = 0, slope unbounded at the edges) at 20 km/h makes the rigid-wheel "
-    "Marder pitch 891° (AttitudeError); study/fidelity.py, not this vehicle",
-)
 def test_report_quick_six_wheel(tmp_path):
     """``report --quick`` on the bundled Marder: exit 0, and the natural frequencies in
     metrics.json are the undamped modes of the rigid hull on its springs (computed here from

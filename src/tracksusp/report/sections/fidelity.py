@@ -20,6 +20,17 @@ def _pct(x) -> str:
     return "0.0 %" if round(x, 1) == 0 else f"{x:+.1f} %"
 
 
+def _speed_text(speed: float, status: str, searched: str) -> str:
+    """The 6 W speed cell: the speed, or why there is none."""
+    if not math.isnan(speed):
+        return f"{speed:.1f}"
+    if status == "not_reached":
+        return f"not reached up to {searched.split('-')[1]}"
+    if str(status).startswith("diverged"):
+        return str(status)
+    return f"exceeded at {searched.split('-')[0]}"
+
+
 def fidelity_section(ctx: ReportContext) -> Section:
     """The model ladder on the sine road, classes C-E and the obstacle, and the 6 W speed."""
     v = ctx.vehicle
@@ -59,8 +70,17 @@ def fidelity_section(ctx: ReportContext) -> Section:
             "lift-off (%)": runs["liftoff_fraction"].map(
                 lambda x: format_number(100 * x, decimals=1)
             ),
+            "status": runs["status"],
         }
     )
+    diverged = runs[runs["status"] != "ok"]
+    if len(diverged):
+        s.warning(
+            "Some models failed numerically on some roads; their rows say why and carry no "
+            "numbers: "
+            + "; ".join(f"{m} on {r}" for m, r in zip(diverged["model"], diverged["road"], strict=True))
+            + "."
+        )  # fmt: skip
     s.table(
         "fidelity_ladder",
         shown,
@@ -75,7 +95,7 @@ def fidelity_section(ctx: ReportContext) -> Section:
                 "model": speeds["model"],
                 "route": speeds["adds"],
                 "6 W speed (km/h)": [
-                    f"{x:.1f}" if not math.isnan(x) else (f"not reached up to {r.split('-')[1]}" if st == "not_reached" else f"exceeded at {r.split('-')[0]}")
+                    _speed_text(x, st, r)
                     for x, st, r in zip(speeds["speed_kmh"], speeds["status"], speeds["range_kmh"], strict=True)
                 ],
                 "searched (km/h)": speeds["range_kmh"],
