@@ -4,7 +4,7 @@ vehicle), through ``compare --quick``, ``ride-speed`` and ``report --quick``, ru
 would (``python -m tracksusp.cli``), with physical checks on what they print.
 
 CI time (2-core machine, unloaded; user + system time of the subprocesses): compare about 10 s,
-ride-speed about 3 s, report --quick about 40 s up to its failure (see the xfail below).
+ride-speed about 3 s, report --quick about 75 s (54 s wall).
 """
 
 from __future__ import annotations

@@ -9,7 +9,7 @@ import pandas as pd
 
 from tracksusp.report.blocks import ReportContext, Section
 from tracksusp.report.render import format_number
-from tracksusp.study.fidelity import available_rungs, fidelity_ladder
+from tracksusp.study.fidelity import POINT_CONTACT_FRACTION, available_rungs, fidelity_ladder
 
 __all__ = ["fidelity_section"]
 
@@ -47,7 +47,11 @@ def fidelity_section(ctx: ReportContext) -> Section:
         "unsprung wheels add the wheel-hop band; the envelope and the track filter the short "
         "wavelengths (the envelope row against the row above it is the envelope's effect: on the "
         "sine road and the random roads small, because their wavelengths are long against the "
-        "wheel; over the obstacle large). The time route's 6 W speed comes from one road "
+        "wheel; over the obstacle large). Over the obstacle the rows without the envelope "
+        f"follow the half-round as a contact of {POINT_CONTACT_FRACTION:g} of the wheel's "
+        "radius would: a point on the bare half-round meets a vertical tangent at its edges, "
+        "where the damper force c·V·slope has no limit as the time step goes to zero. The "
+        "time route's 6 W speed comes from one road "
         "realisation driven for a finite time, so it scatters by a few km/h about the "
         "stationary (frequency-route) value even for the linear model."
     )
