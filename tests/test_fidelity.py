@@ -78,7 +78,11 @@ def test_nonlinear_rigid_rung_over_the_obstacle_converges_as_the_step_halves(nam
     ``2·h·TV(f)/T`` of the limit and two runs within ``2·(h + h_ref)·TV(f)/T`` of each other,
     ``TV`` from the finest run. The lift-off fraction is a mean of 0/1 flags: each switch of
     a flag moves it by at most one sample of each run plus the event's timing error (one
-    step), ``n_switch·2·(h + h_ref)/(n_corners·T)``."""
+    step), ``n_switch·2·(h + h_ref)/(n_corners·T)``.
+
+    The driver's acceleration is not asserted: the rigid wheel passes the slope's jump at the
+    contact path's edges to it as a jump of ``c·V·Δslope``, and its ``TV`` bound is wider
+    than the value (measured: within 3.5 % of the 0.25 ms run from 1 ms on, 11-14 % at 2 ms)."""
     h_ref = 2.5e-4
     steps = (2e-3, 1e-3, 5e-4, h_ref)
     v, runs = _bump_runs(name, steps)
