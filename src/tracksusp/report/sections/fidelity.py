@@ -9,7 +9,7 @@ import pandas as pd
 
 from tracksusp.report.blocks import ReportContext, Section
 from tracksusp.report.render import format_number
-from tracksusp.study.fidelity import available_rungs, fidelity_ladder
+from tracksusp.study.fidelity import POINT_CONTACT_FRACTION, available_rungs, fidelity_ladder
 
 __all__ = ["fidelity_section"]
 
@@ -18,6 +18,17 @@ def _pct(x) -> str:
     if x is None or (isinstance(x, float) and math.isnan(x)):
         return ""
     return "0.0 %" if round(x, 1) == 0 else f"{x:+.1f} %"
+
+
+def _speed_text(speed: float, status: str, searched: str) -> str:
+    """The 6 W speed cell: the speed, or why there is none."""
+    if not math.isnan(speed):
+        return f"{speed:.1f}"
+    if status == "not_reached":
+        return f"not reached up to {searched.split('-')[1]}"
+    if str(status).startswith("diverged"):
+        return str(status)
+    return f"exceeded at {searched.split('-')[0]}"
 
 
 def fidelity_section(ctx: ReportContext) -> Section:
@@ -36,7 +47,11 @@ def fidelity_section(ctx: ReportContext) -> Section:
         "unsprung wheels add the wheel-hop band; the envelope and the track filter the short "
         "wavelengths (the envelope row against the row above it is the envelope's effect: on the "
         "sine road and the random roads small, because their wavelengths are long against the "
-        "wheel; over the obstacle large). The time route's 6 W speed comes from one road "
+        "wheel; over the obstacle large). Over the obstacle the rows without the envelope "
+        f"follow the half-round as a contact of {POINT_CONTACT_FRACTION:g} of the wheel's "
+        "radius would: a point on the bare half-round meets a vertical tangent at its edges, "
+        "where the damper force c·V·slope has no limit as the time step goes to zero. The "
+        "time route's 6 W speed comes from one road "
         "realisation driven for a finite time, so it scatters by a few km/h about the "
         "stationary (frequency-route) value even for the linear model."
     )
@@ -59,8 +74,17 @@ def fidelity_section(ctx: ReportContext) -> Section:
             "lift-off (%)": runs["liftoff_fraction"].map(
                 lambda x: format_number(100 * x, decimals=1)
             ),
+            "status": runs["status"],
         }
     )
+    diverged = runs[runs["status"] != "ok"]
+    if len(diverged):
+        s.warning(
+            "Some models failed numerically on some roads; their rows say why and carry no "
+            "numbers: "
+            + "; ".join(f"{m} on {r}" for m, r in zip(diverged["model"], diverged["road"], strict=True))
+            + "."
+        )  # fmt: skip
     s.table(
         "fidelity_ladder",
         shown,
@@ -75,7 +99,7 @@ def fidelity_section(ctx: ReportContext) -> Section:
                 "model": speeds["model"],
                 "route": speeds["adds"],
                 "6 W speed (km/h)": [
-                    f"{x:.1f}" if not math.isnan(x) else (f"not reached up to {r.split('-')[1]}" if st == "not_reached" else f"exceeded at {r.split('-')[0]}")
+                    _speed_text(x, st, r)
                     for x, st, r in zip(speeds["speed_kmh"], speeds["status"], speeds["range_kmh"], strict=True)
                 ],
                 "searched (km/h)": speeds["range_kmh"],
