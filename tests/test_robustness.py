@@ -448,10 +448,11 @@ def test_report_section_shows_the_api_worst_case(design, monkeypatch):
     monkeypatch.setattr(section, "QUICK_GRID", tiny)
     ctx = ReportContext(design)
     s = SECTIONS["robustness"](ctx)
-    worst = worst_case(robustness_table(design, tiny))
+    names = [*design.controllers, *section.REPORT_SEMI_ACTIVE]
+    worst = worst_case(robustness_table(design, tiny, names))
     shown = ctx.metrics["robustness"]["worst_pitch_acc_ratio"]
     assert shown == dict(zip(worst["controller"], worst["worst"], strict=True))
-    assert set(shown) == set(design.controllers) | {"passive"}
+    assert set(shown) == set(design.controllers) | {"passive"} | set(section.REPORT_SEMI_ACTIVE)
     (table,) = [b for b in s.blocks if isinstance(b, Table) and b.name == "robustness_worst_case"]
     assert list(table.frame["controller"]) == list(worst["controller"])
     # the margins table: every linear controller's weakest loop, each closed loop stable

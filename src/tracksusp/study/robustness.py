@@ -69,9 +69,11 @@ from tracksusp.geometry import hull_geometry
 from tracksusp.loadcase import NOMINAL, LoadCase, apply_load_case
 from tracksusp.ride import ride_metrics
 from tracksusp.road import RoadCase
+from tracksusp.semi_active_damper import is_semi_active
 from tracksusp.sim import simulate
 from tracksusp.study.compare import default_cases
 from tracksusp.study.executors import run_map
+from tracksusp.study.semiactive import SEMI_ACTIVE_LAWS, semi_active_controllers
 
 __all__ = [
     "AXES",
@@ -328,13 +330,23 @@ def grid_size(design, grid: RobustnessGrid | None = None, controllers=None) -> i
 
 def _studied(design: Design, controllers) -> dict[str, Controller]:
     """The controllers studied, built, passive first: ``controllers`` (names) or every
-    controller :func:`~tracksusp.active.spec.controllers_for` gives the design (its
-    ``[controllers]``, else the defaults), so a new kind of controller needs no change here."""
+    controller of the design -- what :func:`~tracksusp.active.spec.controllers_for` gives (its
+    ``[controllers]``, else the defaults) and, when the design has a ``[semi_active]`` table,
+    every semi-active law (:data:`tracksusp.study.semiactive.SEMI_ACTIVE_LAWS`) -- so a new
+    kind of controller needs no change here."""
+    semi = getattr(design, "semi_active", None) is not None
     if controllers is None:
         built = controllers_for(design)
+        laws = SEMI_ACTIVE_LAWS if semi else ()
     else:
         names = [str(c) for c in controllers]
-        built = controllers_for(design, list(dict.fromkeys(["passive", *names])))
+        laws = tuple(n for n in names if n in SEMI_ACTIVE_LAWS)
+        if laws and not semi:
+            raise DesignError("controllers", laws[0], "a design with a [semi_active] table")
+        active = [n for n in names if n not in SEMI_ACTIVE_LAWS]
+        built = controllers_for(design, list(dict.fromkeys(["passive", *active])))
+    if laws:
+        built.update(semi_active_controllers(design, laws=laws))
     passive = built.pop("passive")
     return {"passive": passive, **built}
 
@@ -381,7 +393,7 @@ def _controllers(token: str, design: Design, names) -> dict[str, Controller]:
     built = _built()
     if token not in built:
         built.clear()  # one study at a time per thread
-        built[token] = controllers_for(design, names)
+        built[token] = _studied(design, names)
     return built[token]
 
 
@@ -850,8 +862,8 @@ def margin_table(design=None, controllers=None, speed: float = 30 / 3.6) -> pd.D
     frames = []
     done: dict[tuple, pd.DataFrame] = {}
     for name, ctrl in ctrls.items():
-        if not has_system(ctrl):
-            continue
+        if not has_system(ctrl) or is_semi_active(ctrl.actuator):
+            continue  # no linear system (a semi-active damper's force is bilinear)
         # controllers with the same feedback loop (an LQR with and without preview, the MPC's
         # linear region) have the same margins: computed once
         K = getattr(ctrl, "K", None)

@@ -8,6 +8,7 @@ from dataclasses import replace
 
 import pandas as pd
 
+from tracksusp.active.spec import default_controller_specs
 from tracksusp.plots.robustness import plot_axis_effects, plot_worst_case
 from tracksusp.report.blocks import ReportContext, Section
 from tracksusp.study.robustness import (
@@ -18,7 +19,10 @@ from tracksusp.study.robustness import (
     worst_case,
 )
 
-__all__ = ["robustness_section"]
+__all__ = ["robustness_section", "REPORT_SEMI_ACTIVE"]
+
+#: Semi-active laws the report's robustness grid includes (continuous skyhook, clipped LQR).
+REPORT_SEMI_ACTIVE = ("skyhook_sa", "clipped_lqr")
 
 
 def _fmt(x, spec: str = ".3g") -> str:
@@ -77,7 +81,12 @@ def robustness_section(ctx: ReportContext) -> Section:
         "stuck actuators, more speeds) and writes it as a table."
     )
     ctx.progress("  robustness: controllers x load cases x sensor/preview errors x failure")
-    table = robustness_table(design, g, executor="serial")
+    # every controller of the design, and the two semi-active laws that ride best (the
+    # comparison's section 'Semi-active dampers'); `tracksusp robustness` runs all of them
+    names = None
+    if getattr(design, "semi_active", None) is not None:
+        names = [*(design.controllers or default_controller_specs()), *REPORT_SEMI_ACTIVE]
+    table = robustness_table(design, g, names, executor="serial")
     worst = worst_case(table, "pitch_acc_ratio")
     worst_ap = worst_case(table, "absorbed_power_ratio").set_index("controller")
     ctx.metrics["robustness"] = {
