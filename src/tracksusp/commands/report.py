@@ -4,7 +4,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from tracksusp.commands._common import add_command, add_design_argument, load_design_arg, print_json
+from tracksusp.commands._common import (
+    add_command,
+    add_design_argument,
+    json_document,
+    load_design_arg,
+    print_json,
+)
 from tracksusp.errors import DesignError
 from tracksusp.fileio import check_output_folder, safe_folder_name
 from tracksusp.report import build_report
@@ -38,7 +44,11 @@ def register(sub) -> None:
         help="replace --output even if it is a non-empty folder that tracksusp did not write",
     )
     p.add_argument("--quick", action="store_true", help="coarser grids and shorter simulations")
-    p.add_argument("--json", action="store_true", help="print metrics.json to stdout as well")
+    p.add_argument(
+        "--json",
+        action="store_true",
+        help="print {command, design, folder, metrics, rows: the summary box's items} as JSON",
+    )
 
 
 def run(args) -> int:
@@ -49,7 +59,8 @@ def run(args) -> int:
     check_output_folder(out, force=args.force, field="--output")
     metrics = build_report(design, out, quick=args.quick, force=args.force)
     if args.json:
-        print_json(metrics)
+        items = (metrics.get("summary") or {}).get("items", [])
+        print_json(json_document("report", design.name, items, folder=str(out), metrics=metrics))
     else:
         print(f"report written to {out / 'index.html'}")
     return 0
