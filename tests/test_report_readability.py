@@ -344,3 +344,58 @@ def test_transmissibility_against_wavelength_unwraps_from_the_long_wavelengths(v
     lag = math.degrees(math.atan(2 * 0.354 * r / (1 - r**2)))
     assert phase[-1] == pytest.approx(90.0, abs=1.5 * lag)
     assert -180.0 < phase[-1] <= 180.0
+
+
+def test_summary_names_the_best_semi_active_law_and_the_least_robust_controller():
+    """The summary box reads the sections' own numbers: the semi-active law with the largest
+    mean absorbed-power reduction (means taken here), the controller with the largest worst
+    ratio to nominal, and the smallest disk margin with its case."""
+    from tracksusp.report.summary import summary_items
+
+    rows = [
+        {
+            "kind": "semi-active",
+            "controller": "a",
+            "absorbed_power_reduction": 0.5,
+            "dissipated_power": 1e3,
+        },
+        {
+            "kind": "semi-active",
+            "controller": "a",
+            "absorbed_power_reduction": 0.7,
+            "dissipated_power": 2e3,
+        },
+        {
+            "kind": "semi-active",
+            "controller": "b",
+            "absorbed_power_reduction": 0.65,
+            "dissipated_power": 3e3,
+        },
+        {
+            "kind": "active",
+            "controller": "lqr",
+            "absorbed_power_reduction": 0.99,
+            "dissipated_power": 0.0,
+        },
+    ]
+    metrics = {
+        "semiactive": {"comparison": rows},
+        "robustness": {
+            "worst_pitch_acc_ratio": {"passive": 1.0, "lqr": 2.9, "skyhook": 1.3},
+            "min_disk_margin": {"lqr/nominal": 0.74, "lqg/troops": 0.42},
+            "unstable_loops": 0,
+            "failed_runs": 0,
+        },
+    }
+    items, record = summary_items(metrics)
+    text = dict(items)
+    assert (
+        record["best_semi_active"] == "a"
+        and abs(record["best_semi_active_reduction"] - 0.6) < 1e-12
+    )
+    assert (
+        "**a**" in text["Best semi-active damper law"]
+        and "1.0–2.0 kW" in text["Best semi-active damper law"]
+    )
+    assert "**lqr** ×2.90" in text["Robustness"] and "**skyhook** ×1.30" in text["Robustness"]
+    assert "α = 0.42 (lqg, troops)" in text["Robustness"]

@@ -2,7 +2,8 @@
 
 Made from the numbers the sections already recorded in ``ctx.metrics`` (nothing is computed
 here): the natural frequencies of the coupled model, the forbidden speeds on the paper's sine
-road, the 6 W ride-limited speeds, the controller with the largest reduction, and the first of
+road, the 6 W ride-limited speeds, the controller with the largest reduction, the best
+semi-active damper law, each controller's robustness (worst ratio to nominal, disk margin), and the first of
 the sections' warnings (``ctx.metrics[section]["warnings"]``). A section that was not built
 leaves its line out.
 """
@@ -141,6 +142,60 @@ def _best(m: dict, out: list, record: dict) -> None:
     out.append(("Best controller", text))
 
 
+def _semi_active(m: dict, out: list, record: dict) -> None:
+    rows = [
+        r
+        for r in (m.get("semiactive") or {}).get("comparison") or []
+        if r.get("kind") == "semi-active"
+    ]
+    means: dict[str, list[float]] = {}
+    power: dict[str, list[float]] = {}
+    for r in rows:
+        v = r.get(BEST_METRIC)
+        if v is not None and math.isfinite(v):
+            means.setdefault(r["controller"], []).append(v)
+            p = r.get("dissipated_power")
+            if p is not None and math.isfinite(p):
+                power.setdefault(r["controller"], []).append(p)
+    if not means:
+        return
+    mean = {k: sum(v) / len(v) for k, v in means.items()}
+    best = max(mean, key=lambda k: mean[k])
+    record["best_semi_active"] = best
+    record["best_semi_active_reduction"] = mean[best]
+    dissipated = power.get(best) or [math.nan]
+    out.append(
+        (
+            "Best semi-active damper law",
+            f"**{best}**: absorbed power at the driver {100 * mean[best]:.0f} % lower than "
+            f"passive (mean over {len(means[best])} road cases), the dampers dissipating "
+            f"{min(dissipated) / 1e3:.1f}–{max(dissipated) / 1e3:.1f} kW (no actuator power).",
+        )
+    )
+
+
+def _robustness(m: dict, out: list, record: dict) -> None:
+    r = m.get("robustness") or {}
+    worst = r.get("worst_pitch_acc_ratio") or {}
+    worst = {
+        k: v for k, v in worst.items() if k != "passive" and v is not None and math.isfinite(v)
+    }
+    if not worst:
+        return
+    most = max(worst, key=lambda k: worst[k])
+    least = min(worst, key=lambda k: worst[k])
+    dm = r.get("min_disk_margin") or {}
+    text = (
+        f"worst pitch acceleration against its own nominal run: **{most}** ×{worst[most]:.2f} "
+        f"(least robust), **{least}** ×{worst[least]:.2f} (most robust); "
+        f"{r.get('unstable_loops', 0)} unstable linear loops, {r.get('failed_runs', 0)} failed runs"
+    )
+    if dm:
+        k = min(dm, key=lambda k: dm[k])
+        text += f"; smallest disk margin α = {dm[k]:.2f} ({k.replace('/', ', ')})"
+    out.append(("Robustness", text + "."))
+
+
 def _warnings(m: dict, out: list, record: dict) -> None:
     warnings = [w for sec in m.values() if isinstance(sec, dict) for w in sec.get("warnings") or []]
     if warnings:
@@ -166,7 +221,15 @@ def summary_items(metrics: dict[str, Any]) -> tuple[list[tuple[str, str]], dict[
     """
     out: list[tuple[str, str]] = []
     record: dict[str, Any] = {}
-    for part in (_frequencies, _forbidden, _ride_speeds, _best, _warnings):
+    for part in (
+        _frequencies,
+        _forbidden,
+        _ride_speeds,
+        _best,
+        _semi_active,
+        _robustness,
+        _warnings,
+    ):
         part(metrics, out, record)
     record["items"] = [{"label": k, "text": v} for k, v in out]
     return out, record
