@@ -368,7 +368,7 @@ def test_summary_names_the_best_semi_active_law_and_the_least_robust_controller(
         {
             "kind": "semi-active",
             "controller": "b",
-            "absorbed_power_reduction": 0.65,
+            "absorbed_power_reduction": 0.55,
             "dissipated_power": 3e3,
         },
         {
