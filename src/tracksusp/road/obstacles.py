@@ -46,8 +46,12 @@ class HalfRound(_LengthFromExtent, Profile):
     The exact semicircle's slope ``−(x − c)/sqrt(r² − (x − c)²)`` is unbounded at its two
     edges (like 1/sqrt(distance); the height is continuous, so the integral of the slope is
     finite). It is returned as computed for points strictly inside, and 0 at and beyond the
-    edges. For time simulation prefer ``wheel_radius`` (0.305 m for the M113 road wheel) or
-    a fine time step near the edges.
+    edges. A point follower on it gets a damper force ``c·V·w'`` with a finite impulse but
+    an unbounded square: its acceleration has no limit as the time step goes to zero, and a
+    sample on an edge gives a road velocity of ``1e7`` m/s. So :func:`tracksusp.simulate`
+    refuses a bare half-round (:attr:`unbounded_slope`) for point-contact wheels: give it
+    ``wheel_radius`` (0.305 m for the M113 road wheel; the wheel-centre path) or drive it
+    with ``envelope=True`` (the vehicle's wheel envelope of the bare bump).
     """
 
     road_kind: ClassVar[str] = "obstacle"
@@ -62,6 +66,11 @@ class HalfRound(_LengthFromExtent, Profile):
         object.__setattr__(
             self, "wheel_radius", check_nonnegative("wheel_radius", self.wheel_radius, "m")
         )
+
+    @property
+    def unbounded_slope(self) -> bool:
+        """True for the bare semicircle (``wheel_radius = 0``): vertical at both edges."""
+        return self.wheel_radius == 0.0
 
     @property
     def support(self) -> tuple[float, float]:

@@ -40,7 +40,8 @@ ROAD_SPEC_FORMS = (
     ("sine:h=H,a=A[,phase=DEG]", "sine road: full height H, wavelength A (m), phase (deg)"),
     (
         "bump:h=H[,x=X][,wheel=RW]",
-        "half-round, height = radius H, at X m (10); road wheel radius RW (the vehicle's)",
+        "half-round, height = radius H, at X m (10): the path of a road wheel of radius RW\n"
+        "      (the vehicle's); RW = 0 is the bare bump, which point-contact runs refuse",
     ),
     ("csv:PATH", "measured profile: two columns x, height, units in the header"),
     ("crg:PATH", "OpenCRG road (.crg): its centre long section"),
@@ -140,7 +141,11 @@ def parse_road(
         For the vehicle length (``vehicle.x``) and, if it has one, ``vehicle.wheel_radius``.
     wheel_radius : float, optional
         Road-wheel radius (m) of a ``bump:`` without ``wheel=``; default
-        ``vehicle.wheel_radius``. A bump with neither is refused.
+        ``vehicle.wheel_radius``. A bump with neither is refused. The bump is the path of
+        that wheel's centre over the half-round (:class:`~tracksusp.road.HalfRound`'s
+        ``wheel_radius``); ``wheel=0`` gives the bare half-round, whose unbounded slope
+        :func:`tracksusp.simulate` refuses for point-contact wheels (it is for the wheel
+        envelope, ``envelope=True``).
     flag : str, default "--road"
         The option named in error messages.
 

@@ -21,7 +21,14 @@ from tracksusp.errors import AttitudeError, DesignError, check_choice, check_pos
 from tracksusp.geometry import hull_geometry
 from tracksusp.road import corner_excitation
 from tracksusp.signals import canonical
-from tracksusp.sim.excitation import default_start, road_name, road_profile, running_gear_road
+from tracksusp.sim.excitation import (
+    check_point_contact,
+    check_road_interpolation,
+    default_start,
+    road_name,
+    road_profile,
+    running_gear_road,
+)
 from tracksusp.sim.loop import ClosedLoop, check_finite_states
 from tracksusp.sim.plant import build_plant
 from tracksusp.sim.rk4 import DEFAULT_BLOCK
@@ -152,7 +159,10 @@ def simulate(
     ------
     DesignError
         Bad arguments (non-positive speed or duration, a step too large for stability, a road
-        shorter than the drive, NaN in the road...), each naming the argument.
+        shorter than the drive, NaN in the road...), each naming the argument; ``road`` with
+        a bare :class:`~tracksusp.road.HalfRound` (``wheel_radius = 0``: unbounded slope)
+        without ``envelope``, or road samples whose interpolating cubic leaves the profile
+        (:mod:`tracksusp.sim.excitation`).
     NumericalError
         The integration produced NaN/inf (with the time it happened), or no static
         equilibrium exists.
@@ -379,6 +389,7 @@ def _prepare(
         if m_ctrl < 1 or abs(m_ctrl * dt - cdt) > 1e-9 * cdt:
             raise DesignError("controller.dt", cdt, f"a multiple of the output step dt = {dt:g} s")
     road_ = road_profile(road)
+    check_point_contact(road_, envelope)
     geo = hull_geometry(vehicle, dofs)
     x0 = default_start(road_, geo, vehicle.x) if start is None else _finite("start", start)
     t = np.arange(N + 1) * dt
@@ -402,6 +413,7 @@ def _prepare(
         extent = (x0 + float(np.min(xs)), x0 + float(np.max(xs)) + V * N * dt)
         road_ = running_gear_road(road_, radius, pitch, extent)
     W, WD = corner_excitation(road_, geo, vehicle.x, V, t, x0)
+    check_road_interpolation(road_, geo, vehicle.x, V, t, x0, W, WD)
     actuator = None if passive else controller.actuator
 
     if model == "linear":
