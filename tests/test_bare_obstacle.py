@@ -141,7 +141,8 @@ finite = st.floats(-10.0, 10.0, allow_nan=False)
 def test_hermite_excess_equals_a_dense_evaluation(y0, m0, y1, m1, h):
     """The excess beyond the ends equals the cubic's largest excursion on 20 001 points
     (tracksusp.road.hermite): the dense value is a lower bound, short of the true one by at most
-    max|y''|·(Δs)²/8 (the cubic is flat at its extremum)."""
+    max|y''|·(Δs)²/8 (the cubic is flat at its extremum); and it is within the bound
+    check_road_interpolation filters with."""
     n = 20_001
     s = np.linspace(0.0, h, n)
     y, _ = hermite(y0, m0, y1, m1, h, s)
@@ -153,6 +154,9 @@ def test_hermite_excess_equals_a_dense_evaluation(y0, m0, y1, m1, h):
     scale = 1e-12 * (abs(y0) + abs(y1) + (abs(m0) + abs(m1)) * h + 1.0)
     assert dense <= e[0] + scale
     assert e[0] <= dense + curv * (h / (n - 1)) ** 2 / 8 + scale
+    # the guard's pre-filter: the cubic stays within h/4·max|m − d| of its chord
+    d = (y1 - y0) / h
+    assert dense <= h / 4 * max(abs(m0 - d), abs(m1 - d)) + scale
 
 
 @pytest.mark.parametrize("dt", [2e-3, 1e-3, 5e-4])

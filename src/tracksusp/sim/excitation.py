@@ -277,9 +277,16 @@ def check_road_interpolation(road, geometry, station_x, speed, t, start, w, wdot
     dt = float(t[1] - t[0])
     span = float(np.max(w) - np.min(w))
     tol = max(INTERPOLATION_TOLERANCE * span, INTERPOLATION_FLOOR)
-    d = (w[1:] - w[:-1]) / dt
-    bound = 0.25 * dt * np.maximum(np.abs(wdot[:-1] - d), np.abs(wdot[1:] - d))
-    k, c = np.nonzero(bound > tol)
+    d = np.diff(w, axis=0)
+    d /= dt
+    thr = 4.0 * tol / dt  # h/4 · |ẇ − d| > tol
+    dev = wdot[:-1] - d
+    np.abs(dev, out=dev)
+    near = dev > thr
+    np.subtract(wdot[1:], d, out=dev)
+    np.abs(dev, out=dev)
+    near |= dev > thr
+    k, c = np.nonzero(near)
     if k.size == 0:
         return
     y0, y1 = w[k, c], w[k + 1, c]
