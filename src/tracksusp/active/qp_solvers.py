@@ -285,6 +285,8 @@ class DualActiveSetQP:
         time_budget: float = DEFAULT_TIME_BUDGET,
         fallback: str | None = "daqp",
         shift: bool = True,
+        block_rounds: int = 5,
+        block_min: int = 2,
     ):
         if layout.kind != "condensed":
             raise DesignError("solver", "dual", "a condensed QP layout")
@@ -306,6 +308,9 @@ class DualActiveSetQP:
             )
         if not isinstance(tol, (int, float)) or isinstance(tol, bool) or not tol > 0:
             raise DesignError("solver_options.tol", tol, "a tolerance > 0")
+        for key, val in (("block_rounds", block_rounds), ("block_min", block_min)):
+            if isinstance(val, bool) or not isinstance(val, (int, np.integer)) or val < 0:
+                raise DesignError(f"solver_options.{key}", val, "an integer >= 0")
         self.layout = layout
         H = layout.H.toarray()
         n = H.shape[0]
@@ -331,16 +336,22 @@ class DualActiveSetQP:
         self._n = n
         self._na = A.shape[0]
         self._m = C.shape[0]
-        # Cholesky factor of M_PP, padded with the identity to a fixed size (so that the BLAS
-        # triangular solves run on one contiguous array whatever the active-set size)
+        # Cholesky factor L of M_PP in packed storage ``ap``: row i of L at
+        # ap[i(i+1)/2 : i(i+1)/2 + i + 1] (LAPACK's packed upper triangle of Lᵀ), so that the
+        # BLAS triangular solves (dtpsv) and the factorisation (dpptrf) run on the active k × k
+        # block without copying it, and a joining row is appended in place
         self._cap = n + 1
-        self._L = np.asfortranarray(np.eye(self._cap))
+        self._ap = np.zeros(self._cap * (self._cap + 1) // 2)
+        self._tri = np.tril_indices(self._cap)  # packed position -> (row, column) of L
         self._P = _EMPTY  # active rows, in the factor's order
         self._pending: np.ndarray | None = None  # a warm set still to be factorised
-        self._buf = np.zeros(self._cap)
         self._C = C  # (m, n)
         self._HCt = np.ascontiguousarray(HinvCt.T)  # (m, n): row i is H⁻¹c_i
+        # rows H⁻¹c_i of the active rows, in the factor's order (z = z_u − λ W without a gather)
+        self._W = np.zeros((self._cap, n))
         self.shift = bool(shift)
+        self.block_rounds = int(block_rounds)
+        self.block_min = int(block_min)
         self._shift_to, self._last = _stage_shift(layout, n, A.shape[0])
         self._inv_tol = 1.0 / self._tolv
         # the condensed MPC's stroke rows come in pairs [Du, -S; Du, S]: A z from Du u and S s
@@ -364,83 +375,87 @@ class DualActiveSetQP:
 
     # ---- the factor of M_PP -----------------------------------------------------------------
     def _clear(self) -> None:
-        k = self._P.size
-        if k:
-            self._L[:k, :k] = 0.0
-            self._L[np.arange(k), np.arange(k)] = 1.0
         self._P = _EMPTY
 
     def _forward(self, v: np.ndarray) -> np.ndarray:
         """``L⁻¹ v`` for the active block (``v`` of the active size)."""
-        return self._trsv(v, 0)
+        k = v.size
+        return _dtpsv(k, self._ap[: k * (k + 1) // 2], v, lower=0, trans=1)
 
     def _backward(self, v: np.ndarray) -> np.ndarray:
         """``L⁻ᵀ v`` for the active block."""
-        return self._trsv(v, 1)
-
-    def _trsv(self, v: np.ndarray, trans: int) -> np.ndarray:
         k = v.size
-        if 3 * k < self._cap:  # small block: copy it (k²) rather than solve the padded one
-            return _dtrsv(np.asfortranarray(self._L[:k, :k]), v, lower=1, trans=trans)
-        buf = self._buf
-        buf[:k] = v
-        buf[k:] = 0.0
-        return _dtrsv(self._L, buf, lower=1, trans=trans)[:k]
+        return _dtpsv(k, self._ap[: k * (k + 1) // 2], v, lower=0, trans=0)
 
     def _append(self, j: int, y: np.ndarray, delta: float) -> None:
         k = self._P.size
-        self._L[k, :k] = y
-        self._L[k, k] = math.sqrt(delta)
+        a = k * (k + 1) // 2
+        self._ap[a : a + k] = y
+        self._ap[a + k] = math.sqrt(delta)
+        self._W[k] = self._HCt[j]
         self._P = np.append(self._P, j)
 
     def _drop(self, q: int) -> None:
         """Remove the ``q``-th active row: delete its row and column of ``L`` and restore the
         trailing block (``T Tᵀ + l lᵀ``, ``l`` the deleted column below the diagonal)."""
-        L = self._L
         k = self._P.size
         m = k - 1 - q
         if m > 0:
-            col = L[q + 1 : k, q].copy()
-            L[q : k - 1, :k] = L[q + 1 : k, :k]
-            L[: k - 1, q : k - 1] = L[: k - 1, q + 1 : k]
-            T = L[q : k - 1, q : k - 1]
+            ap, (ri, ci) = self._ap, self._tri
+            # rows q+1 .. k-1 of L, dense
+            lo, hi = (q + 1) * (q + 2) // 2, k * (k + 1) // 2
+            D = np.zeros((m, k))
+            D[ri[lo:hi] - (q + 1), ci[lo:hi]] = ap[lo:hi]
+            col = D[:, q].copy()
+            T = D[:, q + 1 :]  # (m, m), lower triangular
             _, R = scipy.linalg.qr_insert(
                 np.eye(m), np.ascontiguousarray(T.T), col, m, which="row", check_finite=False
             )
             R = R[:m]
             sign = np.where(np.diag(R) < 0.0, -1.0, 1.0)
-            L[q : k - 1, q : k - 1] = (sign[:, None] * R).T
-        L[k - 1, :k] = 0.0
-        L[:k, k - 1] = 0.0
-        L[k - 1, k - 1] = 1.0
+            D[:, q : k - 1] = (sign[:, None] * R).T  # the new rows q .. k-2 (column q deleted)
+            lo, hi = q * (q + 1) // 2, (k - 1) * k // 2
+            ap[lo:hi] = D[ri[lo:hi] - q, ci[lo:hi]]
+            self._W[q : k - 1] = self._W[q + 1 : k]
         self._P = np.delete(self._P, q)
 
     def _factorise(self, P) -> None:
         """Factor ``M_PP`` from scratch for the warm set ``P``, leaving out rows that depend on
-        the ones before them (LAPACK ``dpotrf``; after three dependent rows, one row at a time)."""
+        the ones before them (LAPACK ``dpptrf``; after three dependent rows, one row at a time)."""
         self._clear()
-        P = list(dict.fromkeys(int(i) for i in P))
+        P = np.asarray(P, dtype=int)
+        _, first = np.unique(P, return_index=True)
+        P = list(P[np.sort(first)])
         for _ in range(3):
             if not P:
                 return
             a = np.array(P)
-            c, info = _dpotrf(self._M[np.ix_(a, a)], lower=1, clean=1)
+            k = a.size
+            p = k * (k + 1) // 2
+            ri, ci = self._tri[0][:p], self._tri[1][:p]
+            c, info = _dpptrf(k, self._M[a[ri], a[ci]])
             if info == 0:
-                self._L[: a.size, : a.size] = c
+                self._ap[:p] = c
+                self._W[:k] = self._HCt[a]
                 self._P = a
                 return
             if info < 0:
                 return
             P.pop(info - 1)  # the leading minor of this order is singular: a dependent row
+        self._extend(P)
+
+    def _extend(self, rows) -> None:
+        """Append ``rows`` to the factorised set one at a time (a row of ``L`` each), leaving
+        out those that depend on the rows before them."""
         M, Md = self._M, self._Mdiag
-        for j in P:
+        for j in rows:
             if self._P.size:
                 y = self._forward(M[j, self._P])
                 delta = float(Md[j] - y @ y)
             else:
                 y, delta = _EMPTY_F, float(Md[j])
             if delta > _EPS_DEPENDENT * Md[j]:
-                self._append(j, y, delta)
+                self._append(int(j), y, delta)
 
     def _shifted(self, P: np.ndarray) -> np.ndarray:
         """The active rows ``P`` one stage on (see ``shift``)."""
@@ -449,9 +464,10 @@ class DualActiveSetQP:
 
     def _z(self, lam: np.ndarray, z_u: np.ndarray) -> np.ndarray:
         """``z_u − H⁻¹C_Pᵀλ`` (``λ`` on the active rows)."""
-        if not self._P.size:
+        k = self._P.size
+        if not k:
             return z_u.copy()
-        return z_u - lam @ self._HCt[self._P]
+        return z_u - lam @ self._W[:k]
 
     def _Az(self, z: np.ndarray) -> np.ndarray:
         if self._Du is None:
@@ -470,6 +486,32 @@ class DualActiveSetQP:
         np.subtract(Az, d[2 * n : 2 * n + na], out=out[2 * n : 2 * n + na])
         np.subtract(-Az, d[2 * n + na :], out=out[2 * n + na :])
         return out
+
+    def _scaled_residual(self, z, dd, out):
+        """``(C z − d)/tol`` into ``out`` from ``dd = d/tol`` (``+inf`` on infinite sides)."""
+        n, na = self._n, self._na
+        it = self._inv_tol
+        y = z * it[:n]
+        np.subtract(y, dd[:n], out=out[:n])
+        np.add(y, dd[n : 2 * n], out=out[n : 2 * n])
+        y = self._Az(z)
+        y *= it[2 * n : 2 * n + na]
+        np.subtract(y, dd[2 * n : 2 * n + na], out=out[2 * n : 2 * n + na])
+        np.add(y, dd[2 * n + na :], out=out[2 * n + na :])
+        np.negative(out[n : 2 * n], out=out[n : 2 * n])
+        np.negative(out[2 * n + na :], out=out[2 * n + na :])
+        return out
+
+    def _row_residual(self, j: int, z: np.ndarray, d: np.ndarray) -> float:
+        """``c_jᵀz − d_j`` of one row."""
+        n, na = self._n, self._na
+        if j < 2 * n:
+            v = z[j] if j < n else -z[j - n]
+        else:
+            i = (j - 2 * n) % na
+            v = float(self._A[i] @ z)
+            v = v if j < 2 * n + na else -v
+        return float(v - d[j])
 
     def _multipliers(self, lam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """CasADi's ``lam_x, lam_a`` (positive at an upper bound, negative at a lower one)."""
@@ -516,6 +558,10 @@ class DualActiveSetQP:
         inv_tol = self._inv_tol
         z_u = -self._Hinv @ g
         r = np.empty(d.size)
+        dd = d * inv_tol
+        dd[infinite] = np.inf  # an infinite side is never violated
+        # C z_u − d, the dual gradient at λ = 0 (box rows ±z_u, general rows ±A z_u)
+        b = self._residual(z_u, d, np.empty(d.size))
         if self._pending is not None:
             P = self._pending
             self._pending = None
@@ -527,48 +573,51 @@ class DualActiveSetQP:
             self._factorise(self._P[~infinite[self._P]])
         # warm start: the multipliers of the warm set on this sample's data, dropping rows that
         # would need a negative one (a Lawson–Hanson step from λ = 0)
-        lam = _EMPTY_F
-        for _ in range(3):
-            if not self._P.size:
-                break
-            bP = self._C[self._P] @ z_u - d[self._P]
-            lam = self._backward(self._forward(bP))
-            neg = np.flatnonzero(lam <= 0.0)
-            if neg.size == 0:
-                break
-            if neg.size > 2:  # many rows leave: one factorisation, not many rank-one updates
-                self._factorise(np.delete(self._P, neg))
-            else:
-                for q in neg[::-1]:
-                    self._drop(int(q))
-            lam = _EMPTY_F
-        else:
-            self._clear()
-        if lam.size != self._P.size:
+        lam = self._settle(b)
+        if lam is None:
             self._clear()
             lam = _EMPTY_F
+        # block rounds: all rows the warm solution violates join at once, kept if the
+        # multipliers can again be made positive (each round counts as one iteration)
         it = 0
-        budget, max_iter = self.time_budget, self.max_iter
+        for _ in range(self.block_rounds):
+            z = self._z(lam, z_u)
+            self._scaled_residual(z, dd, r)
+            r[self._P] = -np.inf
+            V = np.flatnonzero(r > 1.0)
+            if V.size < self.block_min:
+                break
+            stop = self._stop(it, t0)
+            if stop:
+                return QPResult(z, None, None, False, it, stop), stop
+            it += 1
+            good = self._P
+            self._extend(V)
+            new = self._settle(b)
+            if new is None:  # back to the last good set
+                self._factorise(good)
+                new = self._settle(b)
+                if new is None:
+                    self._clear()
+                    new = _EMPTY_F
+                lam = new
+                break
+            lam = new
         reason = None
         while True:
             z = self._z(lam, z_u)
-            self._residual(z, d, r)
-            r *= inv_tol
-            r[infinite] = -np.inf
+            self._scaled_residual(z, dd, r)
             r[self._P] = -np.inf
             j = int(np.argmax(r))
             if r[j] <= 1.0:
                 lx, la = self._multipliers(lam)
                 return QPResult(z, lx, la, True, it, "optimal"), None
-            rj = float(r[j]) / inv_tol[j]
+            rj = self._row_residual(j, z, d)
             lam_j = 0.0
             added = False
             while True:  # row j enters: full step, or partial steps dropping active rows
-                if it >= max_iter:
-                    reason = "iterations"
-                    break
-                if time.perf_counter() - t0 > budget:
-                    reason = "time"
+                reason = self._stop(it, t0)
+                if reason:
                     break
                 it += 1
                 P = self._P
@@ -607,6 +656,31 @@ class DualActiveSetQP:
                 reason = "stall"
                 break
         return QPResult(z, None, None, False, it, reason), reason
+
+    def _stop(self, it: int, t0: float) -> str | None:
+        """The handover reason once the iteration cap or the time budget is reached."""
+        if it >= self.max_iter:
+            return "iterations"
+        if time.perf_counter() - t0 > self.time_budget:
+            return "time"
+        return None
+
+    def _settle(self, b: np.ndarray) -> np.ndarray | None:
+        """Multipliers ``M_PP⁻¹ b_P`` of the factorised set, dropping rows whose multiplier is
+        not positive (at most three rounds); ``None`` if they are still not all positive."""
+        for _ in range(3):
+            if not self._P.size:
+                return _EMPTY_F
+            lam = self._backward(self._forward(b[self._P]))
+            neg = np.flatnonzero(lam <= 0.0)
+            if neg.size == 0:
+                return lam
+            if neg.size > 2:  # many rows leave: one factorisation, not many rank-one updates
+                self._factorise(np.delete(self._P, neg))
+            else:
+                for q in neg[::-1]:
+                    self._drop(int(q))
+        return None
 
     def reset(self) -> None:
         """Forget the warm-start active set."""
@@ -650,16 +724,18 @@ def _stage_shift(layout: QPLayout, n: int, na: int) -> tuple[np.ndarray, np.ndar
     return to, last
 
 
-def _dtrsv(a, x, lower=1, trans=0):
-    return scipy.linalg.blas.dtrsv(a, x, lower=lower, trans=trans)
+def _dtpsv(k, ap, x, lower=0, trans=0):
+    return scipy.linalg.blas.dtpsv(k, ap, x, lower=lower, trans=trans)
 
 
-def _dpotrf(a, lower=1, clean=1):
-    return scipy.linalg.lapack.dpotrf(a, lower=lower, clean=clean)
+def _dpptrf(k, ap):
+    """Cholesky factor of a packed symmetric matrix (``ap`` the packed upper triangle, column
+    by column): ``(U packed, info)`` with ``A = UᵀU``."""
+    return scipy.linalg.lapack.dpptrf(k, ap, lower=0, overwrite_ap=1)
 
 
 #: Options of the ``dual`` solver (:class:`DualActiveSetQP`).
-_DUAL_OPTIONS = ("tol", "max_iter", "time_budget", "fallback", "shift")
+_DUAL_OPTIONS = ("tol", "max_iter", "time_budget", "fallback", "shift", "block_rounds", "block_min")
 
 
 def make_solver(layout: QPLayout, name: str, options: dict | None = None):
