@@ -121,12 +121,15 @@ def convex_qps(draw):
 
 
 @settings(max_examples=150, deadline=None)
-@given(convex_qps())
-def test_random_strictly_convex_qps_satisfy_kkt(qp):
+@given(convex_qps(), st.sampled_from([(5, 2), (0, 2), (5, 1)]))
+def test_random_strictly_convex_qps_satisfy_kkt(qp, block):
     """Every random strictly convex QP is solved by the dual iteration itself (no fallback
-    needed) to its KKT conditions, and a second, perturbed solve from the warm start too."""
+    needed) to its KKT conditions, and a second, perturbed solve from the warm start too;
+    with and without the block rounds after the warm start (``block_rounds, block_min``)."""
     H, g, A, lbx, ubx, lba, uba, cond = qp
-    solver = DualActiveSetQP(_layout(H, A, lbx, ubx, lba, uba), fallback=None)
+    solver = DualActiveSetQP(
+        _layout(H, A, lbx, ubx, lba, uba), fallback=None, block_rounds=block[0], block_min=block[1]
+    )
     for gg in (g, 0.7 * g + 0.3 * np.roll(g, 1)):
         res = solver.solve(gg, lba, uba, lbx, ubx)
         assert res.ok, res.status
@@ -180,6 +183,34 @@ def test_mpc_qps_satisfy_kkt_and_match_daqp(marder_mpc):
 
         assert f(res.z) <= f(ref.z) + 1e-9 * max(1.0, abs(f(ref.z)))
     assert n_bound > 6 * 20  # saturated: on average more than one force per stage at a bound
+
+
+def test_block_rounds_give_the_plain_dual_iterations_optimum(marder_mpc):
+    """Along a warm-started sequence of saturated MPC QPs, the solver with block rounds and the
+    plain Goldfarb–Idnani iteration (``block_rounds=0``) reach the same optimum (one optimum of
+    a strictly convex QP: the objectives agree to the row tolerance's effect, the solutions to
+    the tolerance times cond(H)), and the block rounds need fewer dual steps in total."""
+    L = marder_mpc.layout
+    H = L.H.toarray()
+    ev = np.linalg.eigvalsh(H)
+    cond = float(ev.max() / ev.min())
+    plain = DualActiveSetQP(L, fallback=None, time_budget=np.inf, block_rounds=0)
+    block = DualActiveSetQP(L, fallback=None, time_budget=np.inf)
+    it_plain = it_block = 0
+    for seed in range(8):
+        dat = _saturating_data(marder_mpc, 100 + seed, scale=10.0 + 3 * seed)
+        a, b = plain.solve(**dat), block.solve(**dat)
+        assert a.ok and b.ok
+        it_plain += a.iterations
+        it_block += b.iterations
+
+        def f(z, dat=dat):
+            return 0.5 * z @ H @ z + dat["g"] @ z
+
+        assert f(b.z) == pytest.approx(f(a.z), rel=1e-9, abs=1e-12)
+        # both meet every row to SOLVER_TOL (rows of unit scale): z within that times cond(H)
+        assert np.max(np.abs(b.z - a.z)) <= 10 * SOLVER_TOL * cond
+    assert it_block < it_plain
 
 
 @pytest.mark.parametrize(
@@ -251,3 +282,7 @@ def test_dual_solver_options_are_checked(marder_mpc):
         make_solver(L, "dual", {"time_budget": 0.0})
     with pytest.raises(DesignError, match="solver_options.fallback"):
         make_solver(L, "dual", {"fallback": "osqp"})
+    with pytest.raises(DesignError, match="solver_options.block_rounds"):
+        make_solver(L, "dual", {"block_rounds": -1})
+    with pytest.raises(DesignError, match="solver_options.block_min"):
+        make_solver(L, "dual", {"block_min": 1.5})

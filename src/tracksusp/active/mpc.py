@@ -60,7 +60,7 @@ class MPC(Controller):
     solver_options : dict, optional
         Options passed to the solver; for ``"dual"``: ``max_iter`` (active-set changes per
         sample), ``time_budget`` (s per sample), ``fallback`` (the solver a sample is handed
-        to, default ``"daqp"``), ``tol``.
+        to, default ``"daqp"``), ``tol``, ``shift``, ``block_rounds``, ``block_min``.
     stroke : float or array_like, optional
         Soft stroke limit per station (m), the same in compression and extension; default
         each station's jounce travel in compression and rebound travel in extension.
@@ -242,7 +242,8 @@ class MPC(Controller):
     def stats(self) -> dict:
         """Run statistics since :meth:`reset`: ``steps``; ``fallbacks`` (samples given the
         LQR move) and their ``fallback_times`` (s); ``force_bound_active_steps``; the QP's
-        ``qp_iterations_median`` and ``qp_iterations_max`` (active-set changes); ``qp_handovers``
+        ``qp_iterations_median`` and ``qp_iterations_max`` (active-set changes; the
+        ``dual`` solver counts a block round as one); ``qp_handovers``
         (samples the ``dual`` solver handed to DAQP) and per reason ``qp_handovers_iterations``,
         ``qp_handovers_time``, ``qp_handovers_stall``; ``solver``."""
         it = np.asarray(self._iters) if self._iters else np.zeros(1)

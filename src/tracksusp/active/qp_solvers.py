@@ -21,9 +21,10 @@ name           layout      notes
 ``qrqp``       sparse      CasADi's own active-set solver
 ``highs``      sparse      HiGHS' QP solver
 ``dual``       condensed   dual active set (Goldfarb–Idnani) on the precomputed inverse
-                           Hessian with an updated Cholesky factor of the active block
-                           (numpy/BLAS; exact); hands a sample over to DAQP past its
-                           iteration cap or time budget, or on a stall (counted)
+                           Hessian with an updated packed Cholesky factor of the active
+                           block and block rounds after the warm start (numpy/BLAS;
+                           exact); hands a sample over to DAQP past its iteration cap or
+                           time budget, or on a stall (counted)
 =============  ==========  ==============================================================
 """
 
@@ -213,7 +214,9 @@ DEFAULT_ITER_PER_VARIABLE = 1.0
 
 #: Default wall-clock budget of one dual active-set solve (s): 2.5 samples at 50 Hz, about what
 #: DAQP itself takes on the saturated 6-wheel QP (so a pathological sample costs at most about
-#: twice DAQP's time; a tighter budget trips on a busy machine, where the fallback is no faster).
+#: twice DAQP's time). A handover costs a DAQP solve (about 40 ms there), so a budget that trips
+#: is worse than finishing: the slowest dual solve of benchmarks/bench_mpc_saturated.py takes
+#: about 10 ms on a busy machine, well inside it; a tighter budget would only trip under load.
 DEFAULT_TIME_BUDGET = 0.05
 
 #: Reasons for which the dual active-set solver hands a sample over to its fallback solver.
@@ -237,14 +240,28 @@ class DualActiveSetQP:
     the active rows' residuals at zero, ``Δλ_P = −M_PP⁻¹ M_Pj``, either to the full step (row
     ``j`` satisfied: it joins the active set) or to the partial step at which an active
     multiplier reaches zero (that row leaves, and ``j`` continues). The dual objective never
-    falls and rises with every full step (Goldfarb and Idnani 1983), so the iteration ends. ``M_PP`` is kept as a Cholesky factor ``L``
-    updated in place: a row joins by appending one row to ``L`` (two triangular solves,
-    ``O(k²)``), a row leaves by deleting its row and column and restoring the trailing block by a
-    rank-one update (Givens rotations, :func:`scipy.linalg.qr_insert`). A row that depends on
+    falls and rises with every full step (Goldfarb and Idnani 1983), so the iteration ends.
+    ``M_PP`` is kept as a Cholesky factor ``L`` in LAPACK's packed storage, updated in place: a
+    row joins by appending one row to ``L`` (two packed triangular solves ``dtpsv`` on the
+    active block, ``O(k²)``, no copy), a row leaves by deleting its row and column and restoring
+    the trailing block by a rank-one update (Givens rotations, :func:`scipy.linalg.qr_insert`).
+    The rows ``H⁻¹c_i`` of the active set are kept in the factor's order, so ``z`` costs one
+    ``k × n`` product per iteration; the residual of the box rows is ``±z``, that of the general
+    rows ``±Az`` (for the MPC's stroke rows from their two blocks). A row that depends on
     the active ones (``M_jj − M_jPM_PP⁻¹M_Pj ≈ 0``) can only take a partial step, which removes
-    the dependence. The solve is warm-started from the previous active set shifted by one stage
-    (``shift``; one ``dpotrf`` of the shifted block) or unshifted with its factor unchanged,
-    dropping rows whose multiplier would be negative on the new data.
+    the dependence.
+
+    Warm start: the previous active set shifted by one stage (``shift``; one packed
+    factorisation ``dpptrf`` of the shifted block) or unshifted with its factor unchanged; rows
+    whose multiplier would be negative on the new data are dropped. Then up to
+    ``block_rounds`` block rounds: while at least ``block_min`` rows are violated, all of them
+    join at once (their rows appended to ``L``) and rows with a non-positive multiplier are
+    dropped again; a round whose multipliers cannot be made positive is undone. Every such
+    set with positive multipliers and zero residuals on its rows is a valid starting point of
+    the dual iteration (the minimiser of the QP restricted to those rows), so the answer is the
+    same; on the saturated 6-wheel MPC (benchmarks/bench_mpc_saturated.py) the block rounds
+    take the median dual iterations from 8 to 0 and the maximum from 129 to 2 or so, the force
+    bounds of many stages changing together from one sample to the next.
 
     Iteration cap, time budget, stall: a solve that needs more than ``max_iter`` active-set
     changes, runs longer than ``time_budget`` seconds, or stalls (a row that can enter neither
@@ -273,6 +290,11 @@ class DualActiveSetQP:
         the rows of ``u_k`` and of the stroke at ``k + 1`` become those of stage ``k − 1``,
         the last stage's are repeated), refactorising ``M_PP`` once; ``False`` reuses the
         previous set and its factor unchanged (the same QP solved again).
+    block_rounds : int
+        Block rounds after the warm start (0: none, the plain dual iteration); each counts as
+        one iteration towards ``max_iter``.
+    block_min : int
+        Fewest violated rows for a block round (fewer enter one at a time).
     """
 
     name = "dual"
@@ -321,8 +343,18 @@ class DualActiveSetQP:
         self._A = A
         C = np.vstack([np.eye(n), -np.eye(n), A, -A])
         HinvCt = self._Hinv @ C.T  # (n, m)
-        self._M = C @ HinvCt  # (m, m), symmetric: row j is column j
-        self._Mdiag = np.diag(self._M).copy()
+        # M = C H⁻¹ Cᵀ from its distinct part: row i of C is sign[i] · (I; A)[pos[i]], so
+        # M[i, j] = sign[i] sign[j] Mh[pos[i], pos[j]] with Mh = (I; A) H⁻¹ (I; A)ᵀ, a quarter
+        # of M's size (read far more often from cache)
+        na = A.shape[0]
+        self._pos = np.concatenate(
+            [np.arange(n), np.arange(n), n + np.arange(na), n + np.arange(na)]
+        )
+        self._sgn = np.concatenate([np.ones(n), -np.ones(n), np.ones(na), -np.ones(na)])
+        Ch = np.vstack([np.eye(n), A])
+        Mh = Ch @ self._Hinv @ Ch.T
+        self._Mh = 0.5 * (Mh + Mh.T)
+        self._Mdiag = np.diag(self._Mh)[self._pos].copy()
         self._scale = np.sqrt(np.maximum(self._Mdiag, 1e-300))
         self.tol = float(tol)
         self._tolv = self.tol * np.maximum(self._scale, 1e-300)
@@ -424,8 +456,11 @@ class DualActiveSetQP:
         the ones before them (LAPACK ``dpptrf``; after three dependent rows, one row at a time)."""
         self._clear()
         P = np.asarray(P, dtype=int)
-        _, first = np.unique(P, return_index=True)
-        P = list(P[np.sort(first)])
+        srt = np.sort(P)
+        if srt.size > 1 and np.any(srt[1:] == srt[:-1]):  # a repeated row: keep the first
+            _, first = np.unique(P, return_index=True)
+            P = P[np.sort(first)]
+        P = list(P)
         for _ in range(3):
             if not P:
                 return
@@ -433,7 +468,8 @@ class DualActiveSetQP:
             k = a.size
             p = k * (k + 1) // 2
             ri, ci = self._tri[0][:p], self._tri[1][:p]
-            c, info = _dpptrf(k, self._M[a[ri], a[ci]])
+            pa, sa = self._pos[a], self._sgn[a]
+            c, info = _dpptrf(k, self._Mh[pa[ri], pa[ci]] * (sa[ri] * sa[ci]))  # M_PP packed
             if info == 0:
                 self._ap[:p] = c
                 self._W[:k] = self._HCt[a]
@@ -447,15 +483,23 @@ class DualActiveSetQP:
     def _extend(self, rows) -> None:
         """Append ``rows`` to the factorised set one at a time (a row of ``L`` each), leaving
         out those that depend on the rows before them."""
-        M, Md = self._M, self._Mdiag
+        Md = self._Mdiag
         for j in rows:
             if self._P.size:
-                y = self._forward(M[j, self._P])
+                y = self._forward(self._Mrow(j, self._P))
                 delta = float(Md[j] - y @ y)
             else:
                 y, delta = _EMPTY_F, float(Md[j])
             if delta > _EPS_DEPENDENT * Md[j]:
                 self._append(int(j), y, delta)
+
+    def _Mrow(self, j: int, cols: np.ndarray) -> np.ndarray:
+        """``M[j, cols]``."""
+        return self._Mh[self._pos[j], self._pos[cols]] * (self._sgn[j] * self._sgn[cols])
+
+    def _Mblock(self, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+        """``M[rows, cols]`` (index arrays broadcast as in numpy)."""
+        return self._Mh[self._pos[rows], self._pos[cols]] * (self._sgn[rows] * self._sgn[cols])
 
     def _shifted(self, P: np.ndarray) -> np.ndarray:
         """The active rows ``P`` one stage on (see ``shift``)."""
@@ -501,6 +545,18 @@ class DualActiveSetQP:
         np.negative(out[n : 2 * n], out=out[n : 2 * n])
         np.negative(out[2 * n + na :], out=out[2 * n + na :])
         return out
+
+    def _violations(self, lam, z_u, b, dd, infinite, r) -> np.ndarray:
+        """``z`` of the current set and its rows' scaled residuals into ``r`` (``-inf`` on the
+        active rows and infinite sides); ``b = C z_u − d`` serves the empty set."""
+        if not self._P.size:
+            np.multiply(b, self._inv_tol, out=r)
+            r[infinite] = -np.inf
+            return z_u.copy()
+        z = self._z(lam, z_u)
+        self._scaled_residual(z, dd, r)
+        r[self._P] = -np.inf
+        return z
 
     def _row_residual(self, j: int, z: np.ndarray, d: np.ndarray) -> float:
         """``c_jᵀz − d_j`` of one row."""
@@ -554,7 +610,7 @@ class DualActiveSetQP:
         return np.flatnonzero((lam > 1e-12 * max(big, 1e-300)) & ~infinite)
 
     def _solve(self, g, d, infinite, t0) -> tuple[QPResult, str | None]:
-        M, Md = self._M, self._Mdiag
+        Md = self._Mdiag
         inv_tol = self._inv_tol
         z_u = -self._Hinv @ g
         r = np.empty(d.size)
@@ -580,12 +636,12 @@ class DualActiveSetQP:
         # block rounds: all rows the warm solution violates join at once, kept if the
         # multipliers can again be made positive (each round counts as one iteration)
         it = 0
+        fresh = False  # z and r are those of the current set
         for _ in range(self.block_rounds):
-            z = self._z(lam, z_u)
-            self._scaled_residual(z, dd, r)
-            r[self._P] = -np.inf
+            z = self._violations(lam, z_u, b, dd, infinite, r)
             V = np.flatnonzero(r > 1.0)
             if V.size < self.block_min:
+                fresh = True
                 break
             stop = self._stop(it, t0)
             if stop:
@@ -605,9 +661,9 @@ class DualActiveSetQP:
             lam = new
         reason = None
         while True:
-            z = self._z(lam, z_u)
-            self._scaled_residual(z, dd, r)
-            r[self._P] = -np.inf
+            if not fresh:
+                z = self._violations(lam, z_u, b, dd, infinite, r)
+            fresh = False
             j = int(np.argmax(r))
             if r[j] <= 1.0:
                 lx, la = self._multipliers(lam)
@@ -622,7 +678,7 @@ class DualActiveSetQP:
                 it += 1
                 P = self._P
                 if P.size:
-                    y = self._forward(M[j, P])
+                    y = self._forward(self._Mrow(j, P))
                     delta = float(Md[j] - y @ y)
                     rdir = self._backward(y)
                 else:
@@ -675,12 +731,42 @@ class DualActiveSetQP:
             neg = np.flatnonzero(lam <= 0.0)
             if neg.size == 0:
                 return lam
-            if neg.size > 2:  # many rows leave: one factorisation, not many rank-one updates
-                self._factorise(np.delete(self._P, neg))
+            if neg.size > 2:  # many rows leave: refactorise from the first one on
+                q0 = int(neg[0])
+                rest = np.delete(self._P, neg)[q0:]
+                if not self._refactor_from(q0, rest):
+                    self._factorise(np.delete(self._P, neg))
             else:
                 for q in neg[::-1]:
                     self._drop(int(q))
         return None
+
+    def _refactor_from(self, q0: int, rows: np.ndarray) -> bool:
+        """Keep the first ``q0`` rows of the factor (rows of ``L`` depend only on the rows
+        before them) and append ``rows`` as one block: ``L₂₁ = M_RK L₁₁⁻ᵀ``, ``L₂₂`` the
+        Cholesky factor of ``M_RR − L₂₁L₂₁ᵀ``. False (factor unchanged) if ``q0`` is 0 or the
+        block is not positive definite (a dependent row)."""
+        if q0 == 0:
+            return False
+        r = rows.size
+        K = self._P[:q0]
+        if r:
+            U, info = _dtpttr(q0, self._ap[: q0 * (q0 + 1) // 2])  # U = L₁₁ᵀ
+            if info != 0:
+                return False
+            X, info = _dtrtrs(U, self._Mblock(K[:, None], rows[None, :]))  # L₁₁⁻¹ M_KR = L₂₁ᵀ
+            if info != 0:
+                return False
+            L22, info = _dpotrf(self._Mblock(rows[:, None], rows[None, :]) - X.T @ X)
+            if info != 0:
+                return False
+            Z = np.hstack([X.T, L22])  # rows q0 .. q0 + r - 1 of L
+            lo, hi = q0 * (q0 + 1) // 2, (q0 + r) * (q0 + r + 1) // 2
+            ri, ci = self._tri
+            self._ap[lo:hi] = Z[ri[lo:hi] - q0, ci[lo:hi]]
+            self._W[q0 : q0 + r] = self._HCt[rows]
+        self._P = np.concatenate([K, rows])
+        return True
 
     def reset(self) -> None:
         """Forget the warm-start active set."""
@@ -726,6 +812,21 @@ def _stage_shift(layout: QPLayout, n: int, na: int) -> tuple[np.ndarray, np.ndar
 
 def _dtpsv(k, ap, x, lower=0, trans=0):
     return scipy.linalg.blas.dtpsv(k, ap, x, lower=lower, trans=trans)
+
+
+def _dtpttr(k, ap):
+    """Packed upper triangle to a full (Fortran) matrix: ``(U, info)``."""
+    return scipy.linalg.lapack.dtpttr(k, ap, uplo="U")
+
+
+def _dtrtrs(U, B):
+    """``U⁻ᵀ B`` for an upper triangular ``U``: ``(X, info)``."""
+    return scipy.linalg.lapack.dtrtrs(U, B, lower=0, trans=1)
+
+
+def _dpotrf(a):
+    """Lower Cholesky factor (upper triangle zeroed): ``(L, info)``."""
+    return scipy.linalg.lapack.dpotrf(a, lower=1, clean=1)
 
 
 def _dpptrf(k, ap):
