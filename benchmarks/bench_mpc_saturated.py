@@ -21,7 +21,7 @@ dual solver in the same run, for the "no slower than before" check.
     python benchmarks/bench_mpc_saturated.py --quick   # 4 s drive, old solver on 40 QPs
 
 Reports median / p99 / max per solver, ratios, objective differences against DAQP, iteration
-counts and handovers (``MPC.stats()``).
+counts (distribution) and handovers (``MPC.stats()``).
 """
 
 from __future__ import annotations
@@ -284,6 +284,13 @@ def main(argv=None) -> int:
     it_old = np.array([r.iterations for r in res_old])
     n_old_fail = sum(not r.ok for r in res_old)
 
+    it_new = np.array([r.iterations for r in res_new])
+    pct = np.percentile(it_new, [50, 90, 99])
+    print(
+        f"  new dual iterations (a block round counts one): median {pct[0]:g}, p90 {pct[1]:g}, "
+        f"p99 {pct[2]:g}, max {it_new.max()}",
+        flush=True,
+    )
     med_n, p99_n, max_n = stats_ms(t_new)
     med_d, p99_d, max_d = stats_ms(t_daqp)
     med_o, p99_o, max_o = stats_ms(t_old)

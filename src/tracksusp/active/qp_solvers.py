@@ -455,16 +455,14 @@ class DualActiveSetQP:
         """Factor ``M_PP`` from scratch for the warm set ``P``, leaving out rows that depend on
         the ones before them (LAPACK ``dpptrf``; after three dependent rows, one row at a time)."""
         self._clear()
-        P = np.asarray(P, dtype=int)
-        srt = np.sort(P)
+        a = np.asarray(P, dtype=int)
+        srt = np.sort(a)
         if srt.size > 1 and np.any(srt[1:] == srt[:-1]):  # a repeated row: keep the first
-            _, first = np.unique(P, return_index=True)
-            P = P[np.sort(first)]
-        P = list(P)
+            _, first = np.unique(a, return_index=True)
+            a = a[np.sort(first)]
         for _ in range(3):
-            if not P:
+            if not a.size:
                 return
-            a = np.array(P)
             k = a.size
             p = k * (k + 1) // 2
             ri, ci = self._tri[0][:p], self._tri[1][:p]
@@ -477,8 +475,8 @@ class DualActiveSetQP:
                 return
             if info < 0:
                 return
-            P.pop(info - 1)  # the leading minor of this order is singular: a dependent row
-        self._extend(P)
+            a = np.delete(a, info - 1)  # the leading minor of this order is singular: dependent
+        self._extend(a)
 
     def _extend(self, rows) -> None:
         """Append ``rows`` to the factorised set one at a time (a row of ``L`` each), leaving
@@ -546,13 +544,9 @@ class DualActiveSetQP:
         np.negative(out[2 * n + na :], out=out[2 * n + na :])
         return out
 
-    def _violations(self, lam, z_u, b, dd, infinite, r) -> np.ndarray:
+    def _violations(self, lam, z_u, dd, r) -> np.ndarray:
         """``z`` of the current set and its rows' scaled residuals into ``r`` (``-inf`` on the
-        active rows and infinite sides); ``b = C z_u − d`` serves the empty set."""
-        if not self._P.size:
-            np.multiply(b, self._inv_tol, out=r)
-            r[infinite] = -np.inf
-            return z_u.copy()
+        active rows and infinite sides)."""
         z = self._z(lam, z_u)
         self._scaled_residual(z, dd, r)
         r[self._P] = -np.inf
@@ -616,8 +610,7 @@ class DualActiveSetQP:
         r = np.empty(d.size)
         dd = d * inv_tol
         dd[infinite] = np.inf  # an infinite side is never violated
-        # C z_u − d, the dual gradient at λ = 0 (box rows ±z_u, general rows ±A z_u)
-        b = self._residual(z_u, d, np.empty(d.size))
+        b = (z_u, d)  # C z_u − d (the dual gradient at λ = 0) on demand, see _gradient
         if self._pending is not None:
             P = self._pending
             self._pending = None
@@ -638,7 +631,7 @@ class DualActiveSetQP:
         it = 0
         fresh = False  # z and r are those of the current set
         for _ in range(self.block_rounds):
-            z = self._violations(lam, z_u, b, dd, infinite, r)
+            z = self._violations(lam, z_u, dd, r)
             V = np.flatnonzero(r > 1.0)
             if V.size < self.block_min:
                 fresh = True
@@ -662,7 +655,7 @@ class DualActiveSetQP:
         reason = None
         while True:
             if not fresh:
-                z = self._violations(lam, z_u, b, dd, infinite, r)
+                z = self._violations(lam, z_u, dd, r)
             fresh = False
             j = int(np.argmax(r))
             if r[j] <= 1.0:
@@ -721,13 +714,26 @@ class DualActiveSetQP:
             return "time"
         return None
 
-    def _settle(self, b: np.ndarray) -> np.ndarray | None:
+    def _gradient(self, P: np.ndarray, z_u: np.ndarray, d: np.ndarray) -> np.ndarray:
+        """``C_P z_u − d_P``: box rows ``±z_u``, general rows ``±A z_u`` (only those in P)."""
+        if P.size <= 16:  # a few rows: their rows of C
+            return self._C[P] @ z_u - d[P]
+        n = self._n
+        pos = self._pos[P]
+        box = pos < n
+        v = np.empty(P.size)
+        v[box] = z_u[pos[box]]
+        if not box.all():
+            v[~box] = self._A[pos[~box] - n] @ z_u
+        return self._sgn[P] * v - d[P]
+
+    def _settle(self, b: tuple) -> np.ndarray | None:
         """Multipliers ``M_PP⁻¹ b_P`` of the factorised set, dropping rows whose multiplier is
         not positive (at most three rounds); ``None`` if they are still not all positive."""
         for _ in range(3):
             if not self._P.size:
                 return _EMPTY_F
-            lam = self._backward(self._forward(b[self._P]))
+            lam = self._backward(self._forward(self._gradient(self._P, *b)))
             neg = np.flatnonzero(lam <= 0.0)
             if neg.size == 0:
                 return lam
