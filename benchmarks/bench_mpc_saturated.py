@@ -6,7 +6,7 @@ plant), its MPC at every station with an explicit **10 kN** actuator (the old fi
 sized for the 11 t M113; the Marder's static station load is 21.5 kN, so the actuators
 saturate), 10 Hz lag, preview 3 m, N = 50 at dt = 0.02 s (306 QP variables, 1 812 dual rows),
 Bryson's-rule default weights. Closed loop on the nonlinear plant (:func:`tracksusp.simulate`)
-over ISO 8608 class F at 30 km/h (about 95 % of the steps with a force at its bound). Timed: the
+over ISO 8608 class F at 30 km/h (a force at its bound on about 87 % of the steps). Timed: the
 whole controller step ``MPC.plan`` (QP data, solve, move). Every QP of the run is recorded and
 solved again, in the same process, by CasADi's DAQP (condensed layout, the dual solver's
 handover target) and by the dual solver as it was before issue 12 (Lawson–Hanson on the active

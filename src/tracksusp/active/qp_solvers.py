@@ -260,8 +260,8 @@ class DualActiveSetQP:
     set with positive multipliers and zero residuals on its rows is a valid starting point of
     the dual iteration (the minimiser of the QP restricted to those rows), so the answer is the
     same; on the saturated 6-wheel MPC (benchmarks/bench_mpc_saturated.py) the block rounds
-    take the median dual iterations from 8 to 0 and the maximum from 129 to 2 or so, the force
-    bounds of many stages changing together from one sample to the next.
+    take the iterations per solve (a round counting one) from median 8, max 129 to median 2,
+    max 4, the force bounds of many stages changing together from one sample to the next.
 
     Iteration cap, time budget, stall: a solve that needs more than ``max_iter`` active-set
     changes, runs longer than ``time_budget`` seconds, or stalls (a row that can enter neither
@@ -518,16 +518,6 @@ class DualActiveSetQP:
         du = self._Du @ z[:nU]
         ss = self._S @ z[nU:]
         return np.concatenate([du + ss, du - ss])
-
-    def _residual(self, z, d, out):
-        """``C z − d`` into ``out`` without forming ``C z`` densely (box rows are ±z)."""
-        n, na = self._n, self._na
-        Az = self._Az(z)
-        np.subtract(z, d[:n], out=out[:n])
-        np.subtract(-z, d[n : 2 * n], out=out[n : 2 * n])
-        np.subtract(Az, d[2 * n : 2 * n + na], out=out[2 * n : 2 * n + na])
-        np.subtract(-Az, d[2 * n + na :], out=out[2 * n + na :])
-        return out
 
     def _scaled_residual(self, z, dd, out):
         """``(C z − d)/tol`` into ``out`` from ``dd = d/tol`` (``+inf`` on infinite sides)."""
