@@ -6,7 +6,7 @@ plant), its MPC at every station with an explicit **10 kN** actuator (the old fi
 sized for the 11 t M113; the Marder's static station load is 21.5 kN, so the actuators
 saturate), 10 Hz lag, preview 3 m, N = 50 at dt = 0.02 s (306 QP variables, 1 812 dual rows),
 Bryson's-rule default weights. Closed loop on the nonlinear plant (:func:`tracksusp.simulate`)
-over ISO 8608 class F at 30 km/h (about 95 % of the steps with a force at its bound). Timed: the
+over ISO 8608 class F at 30 km/h (a force at its bound on about 87 % of the steps). Timed: the
 whole controller step ``MPC.plan`` (QP data, solve, move). Every QP of the run is recorded and
 solved again, in the same process, by CasADi's DAQP (condensed layout, the dual solver's
 handover target) and by the dual solver as it was before issue 12 (Lawson–Hanson on the active
@@ -21,7 +21,7 @@ dual solver in the same run, for the "no slower than before" check.
     python benchmarks/bench_mpc_saturated.py --quick   # 4 s drive, old solver on 40 QPs
 
 Reports median / p99 / max per solver, ratios, objective differences against DAQP, iteration
-counts and handovers (``MPC.stats()``).
+counts (distribution) and handovers (``MPC.stats()``).
 """
 
 from __future__ import annotations
@@ -284,6 +284,13 @@ def main(argv=None) -> int:
     it_old = np.array([r.iterations for r in res_old])
     n_old_fail = sum(not r.ok for r in res_old)
 
+    it_new = np.array([r.iterations for r in res_new])
+    pct = np.percentile(it_new, [50, 90, 99])
+    print(
+        f"  new dual iterations (a block round counts one): median {pct[0]:g}, p90 {pct[1]:g}, "
+        f"p99 {pct[2]:g}, max {it_new.max()}",
+        flush=True,
+    )
     med_n, p99_n, max_n = stats_ms(t_new)
     med_d, p99_d, max_d = stats_ms(t_daqp)
     med_o, p99_o, max_o = stats_ms(t_old)
