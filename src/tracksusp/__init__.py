@@ -8,12 +8,19 @@ Quick start::
     traj = tracksusp.simulate(v, tracksusp.road.SineRoad(0.1, 8.0), 8.0, 10.0)  # Trajectory
 """
 
-from tracksusp import analytic, lti
-from tracksusp.design import Design, load_design, m113
-from tracksusp.errors import DesignError, NumericalError
-from tracksusp.sim import simulate
-from tracksusp.study.compare import compare
-from tracksusp.vehicle import CrewPoint, Damper, Station, Vehicle
+import numpy as _np  # noqa: F401  (numpy and scipy load the BLAS the limit below applies to)
+import scipy.linalg as _scipy_linalg  # noqa: F401
+
+from tracksusp.blas import limit_blas_threads
+
+limit_blas_threads()
+
+from tracksusp import analytic, lti  # noqa: E402
+from tracksusp.design import Design, load_design, m113  # noqa: E402
+from tracksusp.errors import DesignError, NumericalError  # noqa: E402
+from tracksusp.sim import simulate  # noqa: E402
+from tracksusp.study.compare import compare  # noqa: E402
+from tracksusp.vehicle import CrewPoint, Damper, Station, Vehicle  # noqa: E402
 
 __version__ = "0.1.0"
 
