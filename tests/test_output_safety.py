@@ -242,3 +242,31 @@ def test_a_hull_that_flips_is_a_numerical_failure_not_numbers(capsys):
                "--model", "nonlinear"])  # fmt: skip
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 3 and len(err) == 1 and "45°" in err[0]
+
+
+def test_a_folder_that_cannot_be_made_is_refused_before_computing(tmp_path):
+    """/proc takes no new folders, even for root (``os.access`` says it may): the report is
+    refused at once (exit 2, one line), nothing computed; a read-only folder likewise."""
+    import subprocess
+    import sys
+    import time
+
+    t0 = time.monotonic()
+    r = subprocess.run(
+        [sys.executable, "-m", "tracksusp.cli", "report", "--quick", "-o", "/proc/tracksusp_x"],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert "writable" in r.stderr and time.monotonic() - t0 < 30.0
+    from tracksusp.fileio import check_output_folder
+
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(0o500)
+    try:
+        if os.geteuid() != 0:  # root ignores the mode bits; /proc above covers root
+            with pytest.raises(DesignError, match="writable"):
+                check_output_folder(ro / "rep")
+    finally:
+        ro.chmod(0o700)

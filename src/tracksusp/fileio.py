@@ -152,9 +152,21 @@ def check_output_folder(target: str | os.PathLike, *, force: bool = False, field
     probe = parent
     while not probe.exists():
         probe = probe.parent
-    if not probe.is_dir() or not os.access(probe, os.W_OK | os.X_OK):
+    if not probe.is_dir() or not os.access(probe, os.W_OK | os.X_OK) or not _can_create_in(probe):
         raise DesignError(field, str(target), f"a folder in a writable place ({probe} is not)")
     return target
+
+
+def _can_create_in(folder: Path) -> bool:
+    """Whether a folder can really be made in ``folder`` (``os.access`` says yes to root for
+    special file systems such as /proc and for read-only mounts): make one and remove it."""
+    try:
+        probe = tempfile.mkdtemp(prefix=".tracksusp-probe.", dir=folder)
+    except OSError:
+        return False
+    with contextlib.suppress(OSError):
+        os.rmdir(probe)
+    return True
 
 
 @contextlib.contextmanager
