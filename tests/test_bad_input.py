@@ -245,3 +245,12 @@ def test_bad_input_is_one_line_and_exit_2(argv, tmp_path, capsys):
     assert main([a.format(tmp=tmp_path) for a in argv]) == 2
     _one_line(capsys)
     assert sorted(tmp_path.iterdir()) == before
+
+
+@pytest.mark.parametrize("spec", ["rigid+roll+roll", "rigid+unsprung", "roll+2dof", "same+anti"])
+def test_a_model_word_given_twice_or_contradicting_is_refused(spec):
+    from tracksusp.linear.cases import as_model
+
+    with pytest.raises(DesignError, match="at most one word"):
+        as_model(spec)
+    assert as_model("roll+unsprung+anti").dofs == ("bounce", "pitch", "roll")

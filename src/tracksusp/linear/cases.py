@@ -126,19 +126,24 @@ def as_model(spec=None) -> Model:
         kw: dict = {}
         for w in words:
             if w in WHEELS:
-                kw["wheels"] = w
+                key, value = "wheels", w
             elif w in ("roll", "3dof"):
-                kw["dofs"] = ("bounce", "pitch", "roll")
+                key, value = "dofs", ("bounce", "pitch", "roll")
             elif w in ("pitch", "bounce-pitch", "2dof"):
-                kw["dofs"] = ("bounce", "pitch")
+                key, value = "dofs", ("bounce", "pitch")
             elif w in TRACK_CASES:
-                kw["tracks"] = w
+                key, value = "tracks", w
             else:
                 raise DesignError(
                     "model",
                     spec,
                     "words from rigid, unsprung, roll, same, anti, left, right joined by '+'",
                 )
+            if key in kw:  # "rigid+roll+roll", "rigid+unsprung": said twice, or contradicting
+                raise DesignError(
+                    "model", spec, f"at most one word for the {key} ('{w}' is a second)"
+                )
+            kw[key] = value
         return Model(**kw)
     raise DesignError("model", spec, "None, a Model, a dict or a string such as 'roll+unsprung'")
 
