@@ -18,10 +18,10 @@ import pytest
 
 import tracksusp
 from tracksusp.cli import main
-from tracksusp.commands.simulate import MAX_AIRBORNE_S, check_ground_contact
 from tracksusp.design import design_path, load_design, loads_design
 from tracksusp.errors import MEMORY_CAP_BYTES, DesignError, LiftOffError, NumericalError
 from tracksusp.road import HalfRound
+from tracksusp.sim.simulate import MAX_AIRBORNE_S, check_ground_contact
 
 G = 9.80665  # m/s², standard gravity
 
@@ -254,3 +254,25 @@ def test_a_model_word_given_twice_or_contradicting_is_refused(spec):
     with pytest.raises(DesignError, match="at most one word"):
         as_model(spec)
     assert as_model("roll+unsprung+anti").dofs == ("bounce", "pitch", "roll")
+
+
+def test_a_comparison_that_jumps_warns_instead_of_printing_a_ride():
+    """The same 0.3 m half-round at 60 km/h in a comparison: the passive run's longest
+    all-wheels-off stretch (the ballistic flight checked above) is recorded, and the
+    comparison's warnings name that run; a 0.05 m bump at 10 km/h gives no such warning."""
+    from tracksusp.road import RoadCase
+    from tracksusp.study.compare import run_comparison
+
+    v = tracksusp.m113()
+    jump = RoadCase("jump", HalfRound(0.3, 10.0, wheel_radius=0.305), speeds=(60 / 3.6,))
+    runs = run_comparison(v, [jump], controllers=["passive"], duration=4.0, wheels="unsprung")
+    traj = tracksusp.simulate(v, jump.road, 60 / 3.6, 4.0, "nonlinear", wheels="unsprung", dt=2e-3)
+    with pytest.raises(LiftOffError) as info:
+        check_ground_contact(traj)
+    (run,) = runs
+    assert run.stats["airborne_s"] == pytest.approx(info.value.airborne, abs=2 * traj.dt)
+    (w,) = [w for w in runs.warnings if "left the ground" in w]
+    assert "passive on jump at 60 km/h" in w
+    small = RoadCase("small", HalfRound(0.05, 10.0, wheel_radius=0.305), speeds=(10 / 3.6,))
+    calm = run_comparison(v, [small], controllers=["passive"], duration=4.0, wheels="unsprung")
+    assert not [w for w in calm.warnings if "left the ground" in w]

@@ -18,11 +18,12 @@ from tracksusp.commands._common import (
     print_json,
 )
 from tracksusp.design import Design, as_design
-from tracksusp.errors import LiftOffError, check_finite, check_positive
+from tracksusp.errors import check_finite, check_positive
 from tracksusp.fileio import atomic_path
 from tracksusp.plots.time import plot_trajectory
 from tracksusp.road import ROAD_SPEC_HELP, RoadCase, parse_road
 from tracksusp.sim import simulate
+from tracksusp.sim.simulate import check_ground_contact
 
 EXAMPLES = (
     """  tracksusp simulate --road sine:h=0.1,a=8 --speed-kmh 30 --duration 10
@@ -83,37 +84,6 @@ def register(sub) -> None:
         help="write pitch/bounce/driver figure",
     )
     p.add_argument("--json", action="store_true", help="machine-readable summary")
-
-
-#: Longest time (s) every road wheel may be off the ground at once. Beyond it the run is a
-#: jump, not a ride: after 0.2 s of free flight the hull lands at g·t/2 ≈ 1 m/s from
-#: g·t²/8 ≈ 5 cm, and its ride numbers would describe the landing, not the road.
-MAX_AIRBORNE_S = 0.2
-
-
-def check_ground_contact(traj, max_airborne: float = MAX_AIRBORNE_S):
-    """Return ``traj``, or raise :class:`~tracksusp.errors.LiftOffError` when every road wheel
-    was off the ground (its ``lift_off[...]`` signal set) for longer than ``max_airborne``
-    seconds at a stretch. A run without lift-off signals (the linear model) passes."""
-    names = traj.names_like("lift_off")
-    if not names or traj.t.size < 2:
-        return traj
-    up = np.all(traj.stack("lift_off") > 0.5, axis=1)
-    if not up.any():
-        return traj
-    edges = np.flatnonzero(np.diff(np.concatenate(([0], up.astype(np.int8), [0]))))
-    starts, ends = edges[::2], edges[1::2]
-    k = int(np.argmax(ends - starts))
-    airborne = float((ends[k] - starts[k]) * traj.dt)
-    if airborne > max_airborne:
-        raise LiftOffError(
-            f"every road wheel left the ground for {airborne:.3g} s (longer than "
-            f"{max_airborne:g} s): the vehicle jumped; slower, or a smaller obstacle",
-            time=float(traj.t[starts[k]]),
-            airborne=airborne,
-            trajectory=traj,
-        )
-    return traj
 
 
 #: Road-wheel radius (m) a ``bump:`` spec assumes when the vehicle has none: the M113's (Chrono).

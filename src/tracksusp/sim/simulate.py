@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from tracksusp.controller import Controller, Passive
-from tracksusp.errors import AttitudeError, DesignError, check_choice, check_positive
+from tracksusp.errors import AttitudeError, DesignError, LiftOffError, check_choice, check_positive
 from tracksusp.geometry import hull_geometry
 from tracksusp.road import corner_excitation
 from tracksusp.signals import canonical
@@ -37,7 +37,14 @@ from tracksusp.sim.trajectory import Trajectory
 from tracksusp.track import with_track_tension
 from tracksusp.vehicle import Vehicle
 
-__all__ = ["simulate", "closed_loop", "MODELS"]
+__all__ = [
+    "simulate",
+    "closed_loop",
+    "MODELS",
+    "MAX_AIRBORNE_S",
+    "longest_airborne",
+    "check_ground_contact",
+]
 
 #: The two models a run can use.
 MODELS = ("linear", "nonlinear")
@@ -234,6 +241,51 @@ def check_attitude(traj: Trajectory) -> Trajectory:
                     time=float(traj.t[k]),
                     trajectory=traj,
                 )
+    return traj
+
+
+#: Longest time (s) every road wheel may be off the ground at once. Beyond it the run is a
+#: jump, not a ride: after 0.2 s of free flight the hull lands at g·t/2 ≈ 1 m/s from
+#: g·t²/8 ≈ 5 cm, and its ride numbers would describe the landing, not the road.
+MAX_AIRBORNE_S = 0.2
+
+
+def longest_airborne(traj: Trajectory) -> tuple[float, float]:
+    """The longest stretch during which every road wheel was off the ground at once.
+
+    Returns
+    -------
+    (duration, start) : tuple of float
+        Seconds; ``(0.0, nan)`` for a run that never left the ground or has no lift-off
+        signals (the linear model).
+    """
+    names = traj.names_like("lift_off")
+    if not names or traj.t.size < 2:
+        return 0.0, math.nan
+    up = np.all(traj.stack("lift_off") > 0.5, axis=1)
+    if not up.any():
+        return 0.0, math.nan
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], up.astype(np.int8), [0]))))
+    starts, ends = edges[::2], edges[1::2]
+    k = int(np.argmax(ends - starts))
+    return float((ends[k] - starts[k]) * traj.dt), float(traj.t[starts[k]])
+
+
+def check_ground_contact(traj: Trajectory, max_airborne: float = MAX_AIRBORNE_S) -> Trajectory:
+    """Return ``traj``, or raise :class:`~tracksusp.errors.LiftOffError` when every road wheel
+    was off the ground (its ``lift_off[...]`` signal set) for longer than ``max_airborne``
+    seconds at a stretch (:func:`longest_airborne`). A run without lift-off signals (the
+    linear model) passes. Studies that drive many cases record the stretch instead
+    (:func:`tracksusp.study.compare.run_comparison` warns)."""
+    airborne, start = longest_airborne(traj)
+    if airborne > max_airborne:
+        raise LiftOffError(
+            f"every road wheel left the ground for {airborne:.3g} s (longer than "
+            f"{max_airborne:g} s): the vehicle jumped; slower, or a smaller obstacle",
+            time=start,
+            airborne=airborne,
+            trajectory=traj,
+        )
     return traj
 
 

@@ -51,6 +51,7 @@ from tracksusp.plots.active import plot_reductions
 from tracksusp.ride import ride_metrics
 from tracksusp.road import HalfRound, Iso8608Road, Profile, RoadCase, SineRoad, TwoTrackRoad
 from tracksusp.sim import simulate
+from tracksusp.sim.simulate import MAX_AIRBORNE_S, longest_airborne
 from tracksusp.study.roads import named_items
 from tracksusp.vehicle import Vehicle
 
@@ -145,9 +146,19 @@ class Comparison(list):
     @property
     def warnings(self) -> list[str]:
         """Plain-English warnings, one per road, speed and controller that makes the ride worse
-        than the passive vehicle (see :data:`WORSE_MARGIN`); empty when there is none."""
+        than the passive vehicle (see :data:`WORSE_MARGIN`), and one per run in which every
+        road wheel left the ground for longer than
+        :data:`tracksusp.sim.simulate.MAX_AIRBORNE_S`; empty when there is none."""
         kinds = {r.controller: r.stats.get("kind", r.controller) for r in self}
-        return comparison_warnings(self.table(), kinds)
+        jumps = [
+            f"every road wheel left the ground for {r.stats['airborne_s']:.2f} s (from "
+            f"t = {r.stats['airborne_at']:.2f} s) with {r.controller} on {r.road} at "
+            f"{3.6 * r.speed:.0f} km/h: that run's numbers describe a jump and its landing, "
+            "not a ride"
+            for r in self
+            if r.stats.get("airborne_s", 0.0) > MAX_AIRBORNE_S
+        ]
+        return comparison_warnings(self.table(), kinds) + jumps
 
     def plot(self, metric: str = "pitch_acc_reduction"):
         """Bar chart of ``metric`` (a reduction against passive) per road, speed and controller
@@ -296,6 +307,7 @@ def run_comparison(
                 met = ride_metrics(traj, vehicle, settle=s)
                 stats = dict(traj.meta.get("controller_stats") or {})
                 stats["saturated_fraction"] = _saturated_fraction(traj, c)
+                stats["airborne_s"], stats["airborne_at"] = longest_airborne(traj)
                 stats["kind"] = _kind(c)
                 kept = {n: np.asarray(traj[n]) for n in KEPT_SIGNALS if n in traj}
                 runs.append(ComparisonRun(case.name, v, cname, met, traj.t, kept, stats, s))
