@@ -38,10 +38,14 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "src"))
 
 from tracksusp.active.lqr import LQR  # noqa: E402
 from tracksusp.active.mpc import MPC  # noqa: E402
-from tracksusp.controller import ActuatorSpec, Measurement  # noqa: E402
+from tracksusp.controller import ActuatorSpec  # noqa: E402
 from tracksusp.design import as_design, m113  # noqa: E402
 from tracksusp.export import write_controller  # noqa: E402
-from tracksusp.export.ctypes_wrapper import CController, compile_shared  # noqa: E402
+from tracksusp.export.ctypes_wrapper import (  # noqa: E402
+    CController,
+    compile_shared,
+    replay_measurement,
+)
 from tracksusp.road import Iso8608Road  # noqa: E402
 
 SPEED = 30 / 3.6
@@ -84,21 +88,12 @@ def closed_loop(py, cc, road):
     x0 = 10.0 - float(np.min(m.corner_x))
     dx = SPEED * m.dt
     X = np.zeros(m.n_x)
-    zeros = np.zeros(m.n_w)
     rec = {k: [] for k in ("X", "xi", "u_c", "u_py", "t_ctypes", "t_py", "n_active")}
     for k in range(N_STEPS):
         xcg = x0 + k * dx
 
-        def preview(tau, xcg=xcg):
-            tau = np.asarray(tau, dtype=float)
-            w = height(xcg + SPEED * tau[:, None] + m.corner_x[None, :])
-            return w, np.zeros_like(w)
-
+        meas = replay_measurement(m, X, k, xcg, height, SPEED)
         w0 = height(xcg + m.corner_x)
-        meas = Measurement(
-            k * m.dt, X[: m.n_hull].copy(), w0, zeros, zeros, zeros, np.zeros(2),
-            X[m.n_hull :].copy(), preview, SPEED,
-        )  # fmt: skip
         xi = height(xcg + cc.preview_x)
         t0 = time.perf_counter()
         u, _ = cc.step(X, xi)

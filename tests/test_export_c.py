@@ -23,12 +23,17 @@ from hypothesis import strategies as st
 from tracksusp.active.lqr import LQR
 from tracksusp.active.mpc import MPC
 from tracksusp.cli import main
-from tracksusp.controller import ActuatorSpec, Measurement
+from tracksusp.controller import ActuatorSpec
 from tracksusp.design import m113
 from tracksusp.errors import DesignError, NumericalError
 from tracksusp.export import STATUS, c_mpc, write_controller
 from tracksusp.export.c_mpc import FEAS_TOL, mpc_qp_data
-from tracksusp.export.ctypes_wrapper import CController, compile_shared, find_cc
+from tracksusp.export.ctypes_wrapper import (
+    CController,
+    compile_shared,
+    find_cc,
+    replay_measurement,
+)
 from tracksusp.export.emit import c_double
 from tracksusp.road import Iso8608Road
 
@@ -94,20 +99,11 @@ def closed_loop(py, cc: CController, road, n_steps=N_STEPS):
     dx = SPEED * m.dt
     X = np.zeros(m.n_x)
     out = {k: [] for k in ("c", "py", "status", "n_active", "n_general", "X", "xi")}
-    zeros = np.zeros(m.n_w)
     for k in range(n_steps):
         xcg = x0 + k * dx
 
-        def preview(tau, xcg=xcg):
-            tau = np.asarray(tau, dtype=float)
-            w = height(xcg + SPEED * tau[:, None] + m.corner_x[None, :])
-            return w, np.zeros_like(w)
-
+        meas = replay_measurement(m, X, k, xcg, height, SPEED)
         w0 = height(xcg + m.corner_x)
-        meas = Measurement(
-            k * m.dt, X[: m.n_hull].copy(), w0, zeros, zeros, zeros, np.zeros(2),
-            X[m.n_hull :].copy(), preview, SPEED,
-        )  # fmt: skip
         xi = height(xcg + cc.preview_x)
         u, status = cc.step(X, xi)
         out["c"].append(u)

@@ -21,9 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
+from tracksusp.controller import Measurement
 from tracksusp.errors import DesignError, NumericalError
 
-__all__ = ["C_FLAGS", "find_cc", "compile_shared", "CController"]
+__all__ = ["C_FLAGS", "find_cc", "compile_shared", "CController", "replay_measurement"]
 
 #: Flags the exported C must compile cleanly with.
 C_FLAGS = ("-std=c99", "-O2", "-Wall", "-Werror", "-pedantic", "-shared", "-fPIC")
@@ -164,3 +165,39 @@ class CController:
     def stats(self) -> dict:
         """The counters of ``ctrl_t``."""
         return {name: int(getattr(self._head, name)) for name, _ in _FIELDS}
+
+
+def replay_measurement(
+    model, X: np.ndarray, k: int, xcg: float, height, speed: float
+) -> Measurement:
+    """What the Python controller sees at step ``k`` of a closed loop on its own sampled design
+    model (the loop the export is checked and timed in): the hull states and delivered forces of
+    ``X``, the road under the corners and a preview of the road ahead.
+
+    Parameters
+    ----------
+    model : tracksusp.active.model.DesignModel
+        The controller's design model (``corner_x``, ``n_hull``, ``n_w``, ``dt``).
+    X : ndarray, shape (model.n_x,)
+        Design state at step ``k``.
+    k : int
+        Step number (time ``k·dt``).
+    xcg : float
+        Distance travelled by the centre of gravity (m).
+    height : callable
+        Road height (m) at distances (m), vectorised.
+    speed : float
+        Speed (m/s).
+    """
+    zeros = np.zeros(model.n_w)
+
+    def preview(tau):
+        tau = np.asarray(tau, dtype=float)
+        w = height(xcg + speed * tau[:, None] + model.corner_x[None, :])
+        return w, np.zeros_like(w)
+
+    w0 = height(xcg + model.corner_x)
+    return Measurement(
+        k * model.dt, X[: model.n_hull].copy(), w0, zeros, zeros, zeros, np.zeros(2),
+        X[model.n_hull :].copy(), preview, speed,
+    )  # fmt: skip
