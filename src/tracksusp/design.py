@@ -40,13 +40,13 @@ from tracksusp.controller import ActuatorSpec
 from tracksusp.errors import DesignError, check_memory
 from tracksusp.linear.model import linear_model
 from tracksusp.linear.modes import modes
-from tracksusp.loadcase import LoadCase, apply_load_case, parse_load_cases
+from tracksusp.loadcase import LoadCase, apply_load_case, parse_crew, parse_load_cases
 from tracksusp.road import RoadCase, parse_roads_section
 from tracksusp.running_gear import ArmMasses, arm_vehicle
 from tracksusp.study.settings import parse_study_section
 from tracksusp.torsion_arm import Shock, TorsionArm
 from tracksusp.track import Track, track_run
-from tracksusp.vehicle import CrewPoint, Damper, Station, Vehicle
+from tracksusp.vehicle import Damper, Station, Vehicle
 
 __all__ = [
     "Design",
@@ -419,28 +419,7 @@ def _parse_vehicle(doc: dict, name: str) -> tuple[Vehicle, list | None]:
         None if track_table is None else _parse_track(track_table, "vehicle.track", wheel_radius)
     )
 
-    crew = []
-    raw_crew = veh.get("crew", [])
-    if not isinstance(raw_crew, list) or not all(isinstance(c, dict) for c in raw_crew):
-        raise DesignError("vehicle.crew", raw_crew, "an array of tables ([[vehicle.crew]])")
-    names = set()
-    for i, raw in enumerate(raw_crew, start=1):
-        path = f"vehicle.crew[{i}]"
-        _no_unknown(raw, {"name", "x", "y", "z"}, path)
-        cname = raw.get("name")
-        if not isinstance(cname, str) or not cname.isidentifier():
-            raise DesignError(f"{path}.name", cname, "an identifier such as 'driver'")
-        if cname in names:
-            raise DesignError(f"{path}.name", cname, "a name not used by another crew point")
-        names.add(cname)
-        crew.append(
-            CrewPoint(
-                cname,
-                _number(raw, "x", path, unit="m"),
-                _number(raw, "y", path, default=0.0, unit="m"),
-                _number(raw, "z", path, default=0.0, unit="m"),
-            )
-        )
+    crew = parse_crew(veh.get("crew", []), "vehicle.crew")
     vehicle = Vehicle(
         name=name,
         sprung_mass=mass,

@@ -41,6 +41,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -48,7 +49,7 @@ import numpy as np
 from tracksusp.errors import DesignError, check_nonnegative
 from tracksusp.vehicle import CrewPoint, Vehicle
 
-__all__ = ["LoadCase", "NOMINAL", "apply_load_case", "loaded_cg", "parse_load_cases"]
+__all__ = ["LoadCase", "NOMINAL", "apply_load_case", "loaded_cg", "parse_crew", "parse_load_cases"]
 
 
 @dataclass(frozen=True)
@@ -192,9 +193,22 @@ def _vector(table: dict, key: str, path: str) -> tuple[float, float, float]:
     return (float(v[0]), float(v[1]), float(v[2]))
 
 
-def _crew(raw, path: str) -> tuple[CrewPoint, ...]:
+def parse_crew(raw, path: str) -> tuple[CrewPoint, ...]:
+    """Crew points from an array of ``{name, x, y = 0, z = 0}`` tables (m, from the CG).
+
+    The one parser of ``[[vehicle.crew]]`` and ``[[load_cases.crew]]``: names are unique
+    identifiers, every key is known, coordinates are finite numbers.
+
+    Parameters
+    ----------
+    raw : list of dict
+        The TOML array of tables.
+    path : str
+        Its key path in errors (``"vehicle.crew"``, ``"load_cases[1].crew"``).
+    """
     if not isinstance(raw, list) or not all(isinstance(c, dict) for c in raw):
-        raise DesignError(path, raw, f"an array of tables ([[{path.split('[')[0]}.crew]])")
+        table = re.sub(r"\[\d+\]", "", path)  # load_cases[1].crew -> load_cases.crew
+        raise DesignError(path, raw, f"an array of tables ([[{table}]])")
     out, names = [], set()
     for i, c in enumerate(raw, start=1):
         p = f"{path}[{i}]"
@@ -203,7 +217,7 @@ def _crew(raw, path: str) -> tuple[CrewPoint, ...]:
                 raise DesignError(f"{p}.{k}", c[k], "no such key; allowed: name, x, y, z")
         name = c.get("name")
         if not isinstance(name, str) or not name.isidentifier():
-            raise DesignError(f"{p}.name", name, "an identifier such as 'troop_rear'")
+            raise DesignError(f"{p}.name", name, "an identifier such as 'driver'")
         if name in names:
             raise DesignError(f"{p}.name", name, "a name not used by another crew point")
         names.add(name)
@@ -258,7 +272,10 @@ def parse_load_cases(value, keypath: str, base_dir, vehicle: Vehicle) -> tuple[L
             raise DesignError(f"{path}.mass", mass, "a payload mass >= 0 (kg)")
         if "position" in t and "cg_shift" in t:
             raise DesignError(f"{path}.cg_shift", t["cg_shift"], "either position or cg_shift")
-        kw = {"crew": _crew(t["crew"], f"{path}.crew") if "crew" in t else (), "description": desc}
+        kw = {
+            "crew": parse_crew(t["crew"], f"{path}.crew") if "crew" in t else (),
+            "description": desc,
+        }
         for k in ("pitch_inertia", "roll_inertia"):
             kw[k] = _num(t, k, path, "kg·m²", 0.0)
             if kw[k] < 0:

@@ -480,7 +480,8 @@ def compare(
     quick: bool = False,
     dt: float = 2.0e-3,
 ) -> pd.DataFrame:
-    """Passive against semi-active and active controllers on the same roads and metrics.
+    """Passive against the design's controllers (skyhook, LQR, LQG, MPC...) on the same roads and
+    metrics (semi-active damper laws: :func:`tracksusp.study.semiactive.semiactive_comparison`).
 
     Parameters
     ----------
