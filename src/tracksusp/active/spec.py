@@ -76,6 +76,14 @@ from tracksusp.active.lqg import LQG
 from tracksusp.active.lqr import LQR
 from tracksusp.active.mpc import MPC
 from tracksusp.active.qp_solvers import SOLVERS
+from tracksusp.active.semiactive import (
+    ClippedLQR,
+    Groundhook,
+    OnOffSkyhook,
+    SemiActiveMPC,
+    SkyhookDamper,
+    design_actuator,
+)
 from tracksusp.active.skyhook import Skyhook
 from tracksusp.controller import ActuatorSpec, Controller, Passive
 from tracksusp.errors import DesignError
@@ -83,6 +91,9 @@ from tracksusp.linear import linear_model
 from tracksusp.semi_active_damper import SemiActiveSpec, semi_active_spec
 
 __all__ = [
+    "SEMI_ACTIVE_LAWS",
+    "semi_active_controllers",
+    "controller_options",
     "ControllerSpec",
     "CONTROLLER_TYPES",
     "parse_active_section",
@@ -413,7 +424,9 @@ def controllers_for(design, names=None) -> dict[str, Controller]:
     design : Design or Vehicle
         A bare Vehicle has the default controllers and actuators.
     names : iterable of str, optional
-        Which to build (default all); ``"passive"`` is always available.
+        Which to build (default all of the design's); ``"passive"`` is always available, and
+        so are the semi-active laws :data:`SEMI_ACTIVE_LAWS` (on the design's ``[semi_active]``
+        dampers, else :func:`default_semi_active`).
     """
     specs = dict(_split(design)[2] or {})
     if not specs:
@@ -423,10 +436,16 @@ def controllers_for(design, names=None) -> dict[str, Controller]:
     if names is None:
         names = list(specs)
     out = {}
+    laws = [n for n in names if n in SEMI_ACTIVE_LAWS and n not in specs]
+    semi = semi_active_controllers(design, laws=laws) if laws else {}
     for n in names:
+        if n in semi:
+            out[n] = semi[n]
+            continue
         spec = specs.get(n) or defaults.get(n)
         if spec is None:
-            raise DesignError("controllers", n, "one of " + ", ".join(sorted(set(specs))))
+            known = sorted(set(specs)) + list(SEMI_ACTIVE_LAWS)
+            raise DesignError("controllers", n, "one of " + ", ".join(known))
         out[n] = build_controller(spec, design)
     return out
 
@@ -495,3 +514,70 @@ def semi_active_for(design) -> SemiActiveSpec:
     vehicle = getattr(design, "vehicle", design)
     spec = getattr(design, "semi_active", None)
     return spec if isinstance(spec, SemiActiveSpec) else default_semi_active(vehicle)
+
+
+# ---------------------------------------------------------------------------------------------
+# the semi-active laws as named controllers
+# ---------------------------------------------------------------------------------------------
+#: The semi-active laws compared, in table order.
+SEMI_ACTIVE_LAWS = ("onoff_skyhook", "skyhook_sa", "groundhook", "clipped_lqr", "mpc_sa")
+#: Sample time of the clipped LQR (s): the coefficient is held between samples, so the
+#: damper's force follows the LQR's only at the samples; 10 ms keeps it close.
+CLIPPED_LQR_DT = 0.01
+#: Options of the semi-active MPC over the design's MPC options: a 0.5 s horizon and DAQP. The
+#: damper's bounds keep many constraints active, where DAQP beats the dual active-set solver:
+#: on the 6-wheel Marder at its pitch resonance (8 s drive) DAQP with N = 25 took 2.8 s, the
+#: dual solver 19.7 s (N = 25) and 86.6 s (N = 50), with the same absorbed power (to 1e-5
+#: relative: the terminal cost is the LQR's cost-to-go); on the M113 0.8 s against 0.4 s.
+SEMI_MPC_OPTIONS = {"horizon": 25, "solver": "daqp"}
+
+
+def controller_options(design, name: str) -> dict:
+    """The options of the design's controller ``name`` (or of the default one), a copy."""
+    spec = (_split(design)[2] or {}).get(name) or default_controller_specs()[name]
+    return dict(spec.options)
+
+
+def semi_active_controllers(
+    design, spec: SemiActiveSpec | None = None, laws=SEMI_ACTIVE_LAWS, wheels=None
+) -> dict[str, Controller]:
+    """The semi-active controllers of a design, by name (:data:`SEMI_ACTIVE_LAWS`); also what
+    :func:`controllers_for` builds for these names.
+
+    Parameters
+    ----------
+    design : Design or Vehicle
+    spec : SemiActiveSpec, optional
+        Default :func:`~tracksusp.active.spec.semi_active_for` the design.
+    laws : iterable of str
+        Which laws.
+    wheels : {"rigid", "unsprung"}, optional
+        Design model of the controllers; default the design's plant wheels.
+    """
+    vehicle = getattr(design, "vehicle", design)
+    spec = spec or semi_active_for(design)
+    if not isinstance(spec, SemiActiveSpec):
+        raise DesignError("spec", spec, "a SemiActiveSpec")
+    wheels = wheels or default_wheels(vehicle)
+    force_scale = actuator_for(design).force_limit
+    out: dict[str, Controller] = {}
+    for law in laws:
+        if law == "onoff_skyhook":
+            out[law] = OnOffSkyhook(vehicle, spec, wheels=wheels)
+        elif law == "skyhook_sa":
+            out[law] = SkyhookDamper(vehicle, spec, wheels=wheels)
+        elif law == "groundhook":
+            out[law] = Groundhook(vehicle, spec, wheels=wheels)
+        elif law == "clipped_lqr":
+            o = controller_options(design, "lqr")
+            o.update(dt=CLIPPED_LQR_DT, wheels=wheels)
+            lqr = LQR(vehicle, design_actuator(spec, force_scale), name="lqr", **o)
+            out[law] = ClippedLQR(lqr, spec, vehicle)
+        elif law == "mpc_sa":
+            o = controller_options(design, "mpc")
+            o.pop("solver_options", None)
+            o.update(SEMI_MPC_OPTIONS, wheels=wheels)
+            out[law] = SemiActiveMPC(vehicle, spec, design_actuator(spec, force_scale), **o)
+        else:
+            raise DesignError("laws", law, "one of " + ", ".join(SEMI_ACTIVE_LAWS))
+    return out

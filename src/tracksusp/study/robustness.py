@@ -60,7 +60,7 @@ import pandas as pd
 from tracksusp.active.faults import ActuatorFailure, Perturbed, PreviewError, sensor_error
 from tracksusp.active.margins import closed_loop_stability, loop_margins
 from tracksusp.active.model import DesignModel, design_model
-from tracksusp.active.spec import controllers_for, default_wheels
+from tracksusp.active.spec import SEMI_ACTIVE_LAWS, controllers_for, default_wheels
 from tracksusp.active.systems import has_system
 from tracksusp.controller import Controller
 from tracksusp.design import Design, as_design
@@ -73,7 +73,6 @@ from tracksusp.semi_active_damper import is_semi_active
 from tracksusp.sim import simulate
 from tracksusp.study.compare import default_cases
 from tracksusp.study.executors import run_map
-from tracksusp.study.semiactive import SEMI_ACTIVE_LAWS, semi_active_controllers
 
 __all__ = [
     "AXES",
@@ -329,24 +328,19 @@ def grid_size(design, grid: RobustnessGrid | None = None, controllers=None) -> i
 
 
 def _studied(design: Design, controllers) -> dict[str, Controller]:
-    """The controllers studied, built, passive first: ``controllers`` (names) or every
-    controller of the design -- what :func:`~tracksusp.active.spec.controllers_for` gives (its
-    ``[controllers]``, else the defaults) and, when the design has a ``[semi_active]`` table,
-    every semi-active law (:data:`tracksusp.study.semiactive.SEMI_ACTIVE_LAWS`) -- so a new
-    kind of controller needs no change here."""
-    semi = getattr(design, "semi_active", None) is not None
+    """The controllers studied, built, passive first: ``controllers`` (names, active or
+    semi-active: :func:`~tracksusp.active.spec.controllers_for` builds both) or every
+    controller of the design -- its ``[controllers]`` (else the defaults) and, when the design
+    has a ``[semi_active]`` table, every semi-active law
+    (:data:`tracksusp.active.spec.SEMI_ACTIVE_LAWS`) -- so a new kind of controller needs no
+    change here."""
     if controllers is None:
         built = controllers_for(design)
-        laws = SEMI_ACTIVE_LAWS if semi else ()
+        if getattr(design, "semi_active", None) is not None:
+            built.update(controllers_for(design, SEMI_ACTIVE_LAWS))
     else:
         names = [str(c) for c in controllers]
-        laws = tuple(n for n in names if n in SEMI_ACTIVE_LAWS)
-        if laws and not semi:
-            raise DesignError("controllers", laws[0], "a design with a [semi_active] table")
-        active = [n for n in names if n not in SEMI_ACTIVE_LAWS]
-        built = controllers_for(design, list(dict.fromkeys(["passive", *active])))
-    if laws:
-        built.update(semi_active_controllers(design, laws=laws))
+        built = controllers_for(design, list(dict.fromkeys(["passive", *names])))
     passive = built.pop("passive")
     return {"passive": passive, **built}
 

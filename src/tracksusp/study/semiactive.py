@@ -25,7 +25,7 @@ is not modelled: the table gives the mechanical power only.
 Controllers (names in the table): ``passive``; ``onoff_skyhook``, ``skyhook_sa`` (continuous,
 ``c_sky = c_max``), ``groundhook``, ``clipped_lqr``, ``mpc_sa`` (semi-active); ``lqr``,
 ``mpc`` (active). The clipped LQR and the semi-active MPC take the design's LQR/MPC options
-(weights, preview; the MPC with :data:`SEMI_MPC_OPTIONS`) and the ``[active]`` force limit as
+(weights, preview; the MPC with :data:`tracksusp.active.spec.SEMI_MPC_OPTIONS`) and the ``[active]`` force limit as
 Bryson's force scale, at the semi-active stations.
 """
 
@@ -37,27 +37,19 @@ import math
 import numpy as np
 import pandas as pd
 
-from tracksusp.active.lqr import LQR
-from tracksusp.active.semiactive import (
-    ClippedLQR,
-    Groundhook,
-    OnOffSkyhook,
-    SemiActiveMPC,
-    SkyhookDamper,
-    design_actuator,
-)
 from tracksusp.active.spec import (
+    SEMI_ACTIVE_LAWS,
     ControllerSpec,
-    actuator_for,
     build_controller,
+    controller_options,
     controllers_for,
-    default_controller_specs,
     default_wheels,
+    semi_active_controllers,
     semi_active_for,
 )
 from tracksusp.controller import Controller, Passive
-from tracksusp.design import Design, as_design
-from tracksusp.errors import DesignError, check_positive
+from tracksusp.design import as_design
+from tracksusp.errors import check_positive
 from tracksusp.geometry import hull_geometry
 from tracksusp.ride import ride_metrics
 from tracksusp.semi_active_damper import SemiActiveSpec, is_semi_active
@@ -72,8 +64,6 @@ __all__ = [
     "semiactive_comparison",
 ]
 
-#: The semi-active laws compared, in table order.
-SEMI_ACTIVE_LAWS = ("onoff_skyhook", "skyhook_sa", "groundhook", "clipped_lqr", "mpc_sa")
 #: Active controllers of the design compared against them.
 ACTIVE = ("lqr", "mpc")
 #: Columns added to the comparison table.
@@ -85,66 +75,6 @@ POWER_COLUMNS = (
     "c_mean",
     "c_max_fraction",
 )
-#: Sample time of the clipped LQR (s): the coefficient is held between samples, so the
-#: damper's force follows the LQR's only at the samples; 10 ms keeps it close.
-CLIPPED_LQR_DT = 0.01
-#: Options of the semi-active MPC over the design's MPC options: a 0.5 s horizon and DAQP. The
-#: damper's bounds keep many constraints active, where DAQP beats the dual active-set solver:
-#: on the 6-wheel Marder at its pitch resonance (8 s drive) DAQP with N = 25 took 2.8 s, the
-#: dual solver 19.7 s (N = 25) and 86.6 s (N = 50), with the same absorbed power (to 1e-5
-#: relative: the terminal cost is the LQR's cost-to-go); on the M113 0.8 s against 0.4 s.
-SEMI_MPC_OPTIONS = {"horizon": 25, "solver": "daqp"}
-
-
-def _spec_options(design: Design, name: str) -> dict:
-    spec = (design.controllers or {}).get(name) or default_controller_specs()[name]
-    return dict(spec.options)
-
-
-def semi_active_controllers(
-    design=None, spec: SemiActiveSpec | None = None, laws=SEMI_ACTIVE_LAWS, wheels=None
-) -> dict[str, Controller]:
-    """The semi-active controllers of a design, by name (:data:`SEMI_ACTIVE_LAWS`).
-
-    Parameters
-    ----------
-    design : Design, Vehicle, str or path, optional
-        Default the bundled M113.
-    spec : SemiActiveSpec, optional
-        Default :func:`~tracksusp.active.spec.semi_active_for` the design.
-    laws : iterable of str
-        Which laws.
-    wheels : {"rigid", "unsprung"}, optional
-        Design model of the controllers; default the design's plant wheels.
-    """
-    design = as_design(design)
-    vehicle = design.vehicle
-    spec = spec or semi_active_for(design)
-    if not isinstance(spec, SemiActiveSpec):
-        raise DesignError("spec", spec, "a SemiActiveSpec")
-    wheels = wheels or default_wheels(vehicle)
-    force_scale = actuator_for(design).force_limit
-    out: dict[str, Controller] = {}
-    for law in laws:
-        if law == "onoff_skyhook":
-            out[law] = OnOffSkyhook(vehicle, spec, wheels=wheels)
-        elif law == "skyhook_sa":
-            out[law] = SkyhookDamper(vehicle, spec, wheels=wheels)
-        elif law == "groundhook":
-            out[law] = Groundhook(vehicle, spec, wheels=wheels)
-        elif law == "clipped_lqr":
-            o = _spec_options(design, "lqr")
-            o.update(dt=CLIPPED_LQR_DT, wheels=wheels)
-            lqr = LQR(vehicle, design_actuator(spec, force_scale), name="lqr", **o)
-            out[law] = ClippedLQR(lqr, spec, vehicle)
-        elif law == "mpc_sa":
-            o = _spec_options(design, "mpc")
-            o.pop("solver_options", None)
-            o.update(SEMI_MPC_OPTIONS, wheels=wheels)
-            out[law] = SemiActiveMPC(vehicle, spec, design_actuator(spec, force_scale), **o)
-        else:
-            raise DesignError("laws", law, "one of " + ", ".join(SEMI_ACTIVE_LAWS))
-    return out
 
 
 def suspension_power(traj, vehicle) -> dict:
@@ -244,7 +174,7 @@ def semiactive_comparison(
         built = controllers_for(design, list(active))
         for name, c in built.items():
             if c.wheels != wheels:  # the design's default follows the vehicle, as the plant
-                opts = _spec_options(design, name)
+                opts = controller_options(design, name)
                 opts["wheels"] = wheels
                 c = build_controller(ControllerSpec(name, name, opts), design)
             ctrls[name] = c
